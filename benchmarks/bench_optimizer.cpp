@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Solve latency on random feasible problems of the paper's form (paper_problems.hpp): the
-// default cold solve, SolverOptions::fast_cold(), a single-start cold solve, and the online
-// warm solve, started from the
-// previous optimum after the measured posture moved up to ±3° per joint. Each iteration
+// default cold solve, SolverOptions::thorough(), a single-start cold solve, and the online
+// warm solve, started from the previous optimum after the measured posture moved up to ±3°
+// per joint. Each iteration
 // solves the next problem of a fixed set, so the time is a mean over problems; the
 // per-problem distribution (p50, p99, max) is compare_solvers' job.
 #include "paper_problems.hpp"
@@ -57,14 +57,15 @@ void BM_SolveCold(benchmark::State& state) {
 }
 
 void BM_SolveColdSingleStart(benchmark::State& state) {
-  SolverOptions o = SolverOptions::fast_cold();
+  SolverOptions o;
   o.cold_starts = 1;
+  o.mirror_start = false;
   HandoverOptimizer opt(o);
   run_solves(state, [&](const bench::PaperCase& c) { return opt.solve(c.problem); });
 }
 
-void BM_SolveColdFast(benchmark::State& state) {
-  HandoverOptimizer opt(SolverOptions::fast_cold());
+void BM_SolveColdThorough(benchmark::State& state) {
+  HandoverOptimizer opt(SolverOptions::thorough());
   run_solves(state, [&](const bench::PaperCase& c) { return opt.solve(c.problem); });
 }
 
@@ -84,6 +85,6 @@ void BM_SolveWarm(benchmark::State& state) {
 
 BENCHMARK(BM_SolveCold)->Apply(bench::with_statistics)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SolveColdSingleStart)->Apply(bench::with_statistics)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SolveColdFast)->Apply(bench::with_statistics)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SolveColdThorough)->Apply(bench::with_statistics)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SolveWarm)->Apply(bench::with_statistics)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

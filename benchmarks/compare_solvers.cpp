@@ -4,9 +4,9 @@
 //   compare_solvers [N] [seed]      (defaults 1000 and 20251)
 //
 // N random feasible problems of the paper's form (paper_problems.hpp) are solved by
-//   ergohand_cold        HandoverOptimizer, default options (3-start SQP + AUGLAG + polish)
-//   ergohand_cold_fast   SolverOptions::fast_cold(): the 3-start SQP without AUGLAG
-//   ergohand_cold_single one SQP run from the measured posture
+//   ergohand_cold          HandoverOptimizer, default options (3-start SQP + mirror start)
+//   ergohand_cold_thorough SolverOptions::thorough(): the default plus AUGLAG + polish
+//   ergohand_cold_single   one SQP run from the measured posture
 //   ergohand_warm        HandoverOptimizer, from the previous optimum after the measured
 //                        posture moved up to ±3° per joint (the online re-solve)
 //   alglib_aul_cold      ALGLIB minnlc + minnlcsetalgoaul from the measured posture (the
@@ -279,28 +279,28 @@ int main(int argc, char** argv) {
       n, seed, redrawn);
 
   HandoverOptimizer cold;
-  HandoverOptimizer fast(SolverOptions::fast_cold());
-  SolverOptions single_options = SolverOptions::fast_cold();
+  HandoverOptimizer thorough(SolverOptions::thorough());
+  SolverOptions single_options;
   single_options.cold_starts = 1;
-  single_options.cold_auglag = false;
+  single_options.mirror_start = false;
   HandoverOptimizer single(single_options);
   HandoverOptimizer warm;
   // One solve each first, so that the optimisers' one-time set-up is not timed.
   (void)cold.solve(cases[0].problem);
-  (void)fast.solve(cases[0].problem);
+  (void)thorough.solve(cases[0].problem);
   (void)single.solve(cases[0].problem);
   (void)warm.solve(cases[0].moved, cases[0].reference_q);
 
   const std::vector<std::string> names{
-      "ergohand_cold",   "ergohand_cold_fast", "ergohand_cold_single", "ergohand_warm",
-      "alglib_aul_cold", "alglib_aul_warm",    "nlopt_auglag"};
+      "ergohand_cold",   "ergohand_cold_thorough", "ergohand_cold_single", "ergohand_warm",
+      "alglib_aul_cold", "alglib_aul_warm",        "nlopt_auglag"};
   std::map<std::string, Row> rows;
   for (const bench::PaperCase& c : cases) {
     const JointVectord& q_m = c.problem.terms.q_measured;
     const auto outcome = [](const Solution& s) { return Outcome{s.q, s.evaluations}; };
     rows["ergohand_cold"].add(c.problem, timed([&] { return outcome(cold.solve(c.problem)); }));
-    rows["ergohand_cold_fast"].add(c.problem,
-                                   timed([&] { return outcome(fast.solve(c.problem)); }));
+    rows["ergohand_cold_thorough"].add(c.problem,
+                                       timed([&] { return outcome(thorough.solve(c.problem)); }));
     rows["ergohand_cold_single"].add(c.problem,
                                      timed([&] { return outcome(single.solve(c.problem)); }));
     // Online use: the previous re-solve of this user's problem (untimed) leaves the
@@ -315,11 +315,11 @@ int main(int argc, char** argv) {
     rows["nlopt_auglag"].add(c.problem, timed([&] { return solve_nlopt_auglag(c.problem, q_m); }));
   }
 
-  std::printf("\n%-22s %10s %10s %10s %9s %15s %7s %10s %12s\n", "solver", "p50 [us]", "p99 [us]",
+  std::printf("\n%-24s %10s %10s %10s %9s %15s %7s %10s %12s\n", "solver", "p50 [us]", "p99 [us]",
               "max [us]", "feasible", "mean objective", "evals", "new/solve", "malloc/solve");
   for (const std::string& name : names) {
     const Row& r = rows[name];
-    std::printf("%-22s %10.1f %10.1f %10.1f %4d/%-4d %15.9f %7.1f %10.2f %12.2f\n", name.c_str(),
+    std::printf("%-24s %10.1f %10.1f %10.1f %4d/%-4d %15.9f %7.1f %10.2f %12.2f\n", name.c_str(),
                 r.percentile(0.5), r.percentile(0.99), r.percentile(1.0), r.feasible, n,
                 r.mean_objective(), static_cast<double>(r.evaluations) / n,
                 static_cast<double>(r.cxx_allocations) / n,
@@ -327,16 +327,16 @@ int main(int argc, char** argv) {
   }
   const double ratio_cold =
       rows["alglib_aul_cold"].percentile(0.5) / rows["ergohand_cold"].percentile(0.5);
-  const double ratio_cold_fast =
-      rows["alglib_aul_cold"].percentile(0.5) / rows["ergohand_cold_fast"].percentile(0.5);
+  const double ratio_cold_thorough =
+      rows["alglib_aul_cold"].percentile(0.5) / rows["ergohand_cold_thorough"].percentile(0.5);
   const double ratio_cold_single =
       rows["alglib_aul_cold"].percentile(0.5) / rows["ergohand_cold_single"].percentile(0.5);
   const double ratio_warm =
       rows["alglib_aul_warm"].percentile(0.5) / rows["ergohand_warm"].percentile(0.5);
   std::printf(
-      "\np50 ratios: ALGLIB cold / ergohand cold %.1f, / fast cold %.1f, / single-start %.1f; "
-      "ALGLIB warm / ergohand warm %.1f\n",
-      ratio_cold, ratio_cold_fast, ratio_cold_single, ratio_warm);
+      "\np50 ratios: ALGLIB cold / ergohand cold %.1f, / thorough cold %.1f, / single-start "
+      "%.1f; ALGLIB warm / ergohand warm %.1f\n",
+      ratio_cold, ratio_cold_thorough, ratio_cold_single, ratio_warm);
   std::printf(
       "allocations: 'new' counts C++ operator new (ergohand's code), 'malloc' C "
       "allocations (NLopt, ALGLIB)\n\n");
@@ -353,9 +353,9 @@ int main(int argc, char** argv) {
         static_cast<double>(r.c_allocations) / n);
   }
   std::printf(
-      "}, \"ratio_p50_cold\": %.3f, \"ratio_p50_cold_fast\": %.3f, "
+      "}, \"ratio_p50_cold\": %.3f, \"ratio_p50_cold_thorough\": %.3f, "
       "\"ratio_p50_cold_single\": %.3f, "
       "\"ratio_p50_warm\": %.3f}\n",
-      ratio_cold, ratio_cold_fast, ratio_cold_single, ratio_warm);
+      ratio_cold, ratio_cold_thorough, ratio_cold_single, ratio_warm);
   return 0;
 }

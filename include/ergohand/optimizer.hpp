@@ -95,9 +95,15 @@ struct SolverOptions {
   /// midpoint, then shoulder-branch seeds) and keep the best: the problem has several local
   /// optima. 1 gives a single-start solve from the measured posture.
   int cold_starts{3};
+  /// Cold solves then run the SQP once more from the mirror branch of the best optimum so
+  /// far: its trunk flexion, shoulder abduction and shoulder flexion reflected about the
+  /// nominal posture (the arm reaching the same point from the other side). On random
+  /// problems this finds a better basin about once in 300 solves (docs/optimisation.md §6).
+  bool mirror_start{true};
   /// Cold solves also run AUGLAG + LBFGS from the measured posture and polish its result
-  /// with SLSQP; on random problems this finds a better basin about once in 200 solves.
-  bool cold_auglag{true};
+  /// with SLSQP. Off by default: it costs ~150 evaluations and, with the mirror start, no
+  /// longer finds better optima on the test and benchmark problems (SolverOptions::thorough()).
+  bool cold_auglag{false};
   /// Run the starts with ergohand's own SQP (detail/sqp.hpp) rather than NLopt's SLSQP: the
   /// same method with a fixed-size QP solver, about twice as fast per iteration, and it keeps
   /// its quasi-Newton Hessian from one solve to the next, so that re-solving after the user
@@ -107,12 +113,11 @@ struct SolverOptions {
   bool fallbacks{true};  ///< try AUGLAG + LBFGS and other starts when nothing is feasible
   int restarts{4};       ///< fallback SLSQP restarts after AUGLAG
 
-  /// The defaults without the cold AUGLAG attempt: about 3× faster cold solves (the numbers
-  /// are in docs/performance.md). On the paper's problems it finds the same optima; on wider
-  /// random problems it misses the best basin about once in 250 solves.
-  [[nodiscard]] static SolverOptions fast_cold() noexcept {
+  /// The defaults plus the cold AUGLAG attempt: cold solves about 3× slower, for offline use
+  /// where the last basin matters more than time (docs/performance.md).
+  [[nodiscard]] static SolverOptions thorough() noexcept {
     SolverOptions o;
-    o.cold_auglag = false;
+    o.cold_auglag = true;
     return o;
   }
 };
@@ -169,9 +174,10 @@ class HandoverOptimizer {
   [[nodiscard]] const SolverOptions& options() const noexcept { return options_; }
   void set_options(const SolverOptions& o) noexcept { options_ = o; }
 
-  /// Cold solve: SLSQP from the measured posture, the nominal posture and their midpoint
-  /// (SolverOptions::cold_starts), then AUGLAG + LBFGS polished by SLSQP
-  /// (SolverOptions::cold_auglag), every start clamped into the impaired bounds; the best
+  /// Cold solve: the SQP from the measured posture, the nominal posture and their midpoint
+  /// (SolverOptions::cold_starts) and from the mirror branch of the best of them
+  /// (SolverOptions::mirror_start), every start clamped into the impaired bounds; NLopt
+  /// SLSQP from the starts where the SQP failed when none reached a feasible optimum; the best
   /// feasible optimum is kept.
   [[nodiscard]] Solution solve(const HandoverProblemd& problem) noexcept {
     return solve_impl(problem, nullptr);
@@ -256,23 +262,31 @@ class HandoverOptimizer {
       if (!budget_exhausted()) consider(run(slsqp_, a.q, SolvePath::Auglag));
     };
 
-    // 1. SQP from each start (a warm solve: one, with the kept Hessian), NLopt SLSQP where it
-    // does not converge to a feasible point.
+    // 1. SQP from each start (a warm solve: one, with the kept Hessian), then from the mirror
+    // branch of the best optimum; NLopt SLSQP from the starts where the SQP failed, while no
+    // start reached a feasible optimum (with own_sqp off: NLopt SLSQP from every start).
     const int num_starts = warm ? 1 : std::max(1, options_.cold_starts);
     JointMatrix best_hessian = JointMatrix::Identity();
+    const auto sqp_from = [&](const JointVectord& q0, SolvePath path) {
+      if (!warm) sqp_.reset_hessian();
+      const Attempt a = run_sqp(q0, path);
+      if (better(a, best)) best_hessian = sqp_.hessian();
+      consider(a);
+      return is_feasible(a) && a.converged();
+    };
+    std::uint32_t sqp_failed = 0;  // bit i: the SQP failed from start i
     for (int i = 0; i < num_starts && !budget_exhausted(); ++i) {
-      const SolvePath path = i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart;
-      if (options_.own_sqp) {
-        if (!warm) sqp_.reset_hessian();
-        const Attempt a = run_sqp(start_point(i), i == 0 ? SolvePath::Sqp : SolvePath::SqpRestart);
-        const bool improves = better(a, best);
-        consider(a);
-        if (improves) best_hessian = sqp_.hessian();
-        if (is_feasible(a) && a.converged()) continue;
-        if (i > 0 && is_feasible(best)) continue;  // see max_evaluations_per_restart
+      if (!options_.own_sqp) {
+        consider(run(slsqp_, start_point(i), i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
+      } else if (!sqp_from(start_point(i), i == 0 ? SolvePath::Sqp : SolvePath::SqpRestart)) {
+        sqp_failed |= i < 32 ? (1u << i) : 0u;
       }
-      if (!budget_exhausted()) consider(run(slsqp_, start_point(i), path));
     }
+    if (options_.own_sqp && !warm && options_.mirror_start && solved() && !budget_exhausted())
+      sqp_from(mirror_branch(problem, best.q), SolvePath::SqpRestart);
+    for (int i = 0; i < num_starts && !solved() && !budget_exhausted(); ++i)
+      if (sqp_failed & (1u << i))
+        consider(run(slsqp_, start_point(i), i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
     // The next warm solve continues with the curvature of the best start.
     if (options_.own_sqp && !warm) sqp_.reset_hessian(best_hessian);
     // A feasible point where SLSQP stopped on its per-attempt cap: continue from it.
@@ -367,6 +381,16 @@ class HandoverOptimizer {
     q(index(Joint::ShoulderFlexion)) = deg_to_rad(flexion_deg);
     q(index(Joint::ShoulderInternalRotation)) = deg_to_rad(rotation_deg);
     return q;
+  }
+
+  /// q with trunk flexion, shoulder abduction and shoulder flexion reflected about the nominal
+  /// posture: the same reach from the other shoulder branch.
+  [[nodiscard]] static JointVectord mirror_branch(const HandoverProblemd& p,
+                                                  const JointVectord& q) noexcept {
+    JointVectord out = q;
+    for (const Joint j : {Joint::TrunkFlexion, Joint::ShoulderAbduction, Joint::ShoulderFlexion})
+      out(index(j)) = 2.0 * p.terms.q_nominal(index(j)) - q(index(j));
+    return out;
   }
 
   /// Deterministic fallback starts: points of a Kronecker (additive irrational) sequence in

@@ -10,13 +10,16 @@
 /// Each iteration solves the QP of the local model with detail::DenseQp, steps along its
 /// solution with a backtracking line search on the ℓ1 merit function f + μ(‖h‖₁ + ‖c⁺‖₁),
 /// and updates the Hessian approximation B by damped BFGS (Powell 1978). Iterates stay inside
-/// the bounds. No allocation. Real-time: yes (bounded by the evaluation budget).
+/// the bounds. A start from which the constraints cannot be reached is given up early
+/// (QpInfeasible, Stalled) rather than after the whole budget: the caller has other starts.
+/// No allocation. Real-time: yes (bounded by the evaluation budget).
 #pragma once
 
 #include <ergohand/detail/dense_qp.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ergohand::detail {
 
@@ -27,9 +30,12 @@ struct SqpSettings {
 };
 
 enum class SqpResult {
-  Converged,         ///< KKT point: the QP step vanished at a feasible point
-  QpInfeasible,      ///< the linearised constraints have no solution within the bounds
+  Converged,  ///< KKT point: the QP step vanished at a feasible point
+  /// The linearised constraints have no solution within the bounds, or (twice in a row) the
+  /// local model cannot reduce the violation at all: a locally infeasible start.
+  QpInfeasible,
   LineSearchFailed,  ///< no step decreased the merit function
+  Stalled,           ///< infeasible, and the violation fell by < 20 % over 8 iterations
   MaxEvaluations,
   NumericFailure,  ///< a non-finite value, or the evaluator asked to stop
 };
@@ -65,6 +71,8 @@ class Sqp {
     if (!evaluate(y)) return SqpResult::NumericFailure;
     const int me = p.num_equalities(), mi = p.num_inequalities();
     double mu = 1.0;
+    int iterations = 0, unrelaxable = 0;
+    double violation_checkpoint = std::numeric_limits<double>::infinity();
     for (;;) {
       // The local QP in the step d: rows [equalities; inequalities; lower; upper bounds].
       const double f = p.value();
@@ -92,13 +100,33 @@ class Sqp {
       if (qp_.solve(B_, g, A_, b_, me, d, u_) != Qp::Result::Optimal &&
           !solve_elastic(g, me, mi, d))
         return SqpResult::QpInfeasible;
+      // Early exits from starts that lead nowhere (a feasible start is never given up).
+      const bool infeasible = violation0 > settings.constraint_tolerance;
+      unrelaxable = tau_ >= 1.0 - 1e-9 ? unrelaxable + 1 : 0;
+      if (unrelaxable >= 2) return SqpResult::QpInfeasible;
+      if (++iterations % kStallWindow == 0) {
+        if (infeasible && violation0 > kStallRatio * violation_checkpoint)
+          return SqpResult::Stalled;
+        violation_checkpoint = violation0;
+      }
       const double step = d.cwiseAbs().maxCoeff();
-      if (step <= settings.xtol_rel * std::max(1.0, y.cwiseAbs().maxCoeff()) &&
-          violation0 <= settings.constraint_tolerance)
-        return SqpResult::Converged;
+      const double y_scale = std::max(1.0, y.cwiseAbs().maxCoeff());
+      if (step <= settings.xtol_rel * y_scale && !infeasible) return SqpResult::Converged;
 
-      // ℓ1 merit with a penalty above every multiplier of the nonlinear constraints.
-      for (int i = 0; i < me + mi; ++i) mu = std::max(mu, 1.5 * std::abs(u_(i)));
+      // The ℓ1 merit's penalty: large enough that d descends on the merit (Nocedal & Wright,
+      // Numerical Optimization, 2nd ed., eq. 18.36) and, after a plain QP step, above every
+      // multiplier of the nonlinear constraints. An elastic QP's multipliers measure its own
+      // penalty on τ, not the problem's curvature: they are used neither here nor in the
+      // BFGS update (one such step used to inflate μ and B by 10⁵ and stall the run).
+      if (tau_ > 0.0) {
+        u_.head(me + mi).setZero();
+      } else {
+        for (int i = 0; i < me + mi; ++i) mu = std::max(mu, 1.5 * std::abs(u_(i)));
+      }
+      if (infeasible && tau_ < 1.0) {
+        const double curvature = 0.5 * d.dot(B_.lazyProduct(d));
+        mu = std::max(mu, 1.1 * (g.dot(d) + curvature) / (0.5 * (1.0 - tau_) * violation0));
+      }
       const double merit0 = f + mu * violation0;
       // The model's decrease of the merit along d (an elastic step removes 1 − τ of the
       // violation).
@@ -113,6 +141,10 @@ class Sqp {
         if (!evaluate(y_new)) return SqpResult::NumericFailure;
         const double merit = p.value() + mu * violation(p);
         if (merit <= merit0 + 1e-4 * alpha * slope) break;
+        // A feasible point whose step is too short for the merit to resolve: converged to
+        // rounding (otherwise the search would halve its way down to LineSearchFailed).
+        if (alpha == 1.0 && !infeasible && step <= 100.0 * settings.xtol_rel * y_scale)
+          return SqpResult::Converged;
         alpha *= 0.5;
         if (alpha < 1e-10) return SqpResult::LineSearchFailed;
       }
@@ -190,6 +222,9 @@ class Sqp {
     for (int i = 0; i < mi; ++i) out += u_(me + i) * p.inequality_gradient(i);
     return out;
   }
+
+  static constexpr int kStallWindow = 8;
+  static constexpr double kStallRatio = 0.8;
 
   using ElasticQp = DenseQp<N + 1, kMaxRows + 2>;
   using ElasticMatrix = typename ElasticQp::Matrix;
