@@ -4,7 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -55,4 +57,39 @@ TEST_CASE("sincos falls back to libm beyond 2^20 and for non-finite angles", "[s
   sincos(0.5f, fs, fc);  // other scalar types use std::sin/std::cos
   CHECK(fs == std::sin(0.5f));
   CHECK(fc == std::cos(0.5f));
+}
+
+TEST_CASE("the array form gives bit for bit the results of the scalar kernel", "[sincos]") {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> joint_range(-8.0 * M_PI, 8.0 * M_PI);
+  const auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  const auto check = [&](const auto& theta) {
+    auto s = theta, c = theta;
+    ergohand::detail::sincos(theta, s, c);
+    for (std::size_t i = 0; i < theta.size(); ++i) {
+      double s1 = 0, c1 = 0;
+      sincos(theta[i], s1, c1);
+      INFO("theta " << theta[i]);
+      CHECK(same_bits(s[i], s1));
+      CHECK(same_bits(c[i], c1));
+    }
+  };
+  for (int k = 0; k < 2000; ++k) {
+    std::array<double, 8> even{};
+    std::array<double, 7> odd{};  // the last angle takes the scalar path
+    for (double& t : even) t = joint_range(rng);
+    for (double& t : odd) t = joint_range(rng);
+    check(even);
+    check(odd);
+  }
+  // Every quadrant, signed zeros and the boundaries of the reduction.
+  check(std::array<double, 8>{0.0, -0.0, M_PI / 2, -M_PI / 2, M_PI, -M_PI, 3 * M_PI / 4, 1e-300});
+  // One angle out of the kernel's range sends the whole array to the libm fallback for it.
+  std::array<double, 4> mixed{0.5, 3e7, std::numeric_limits<double>::quiet_NaN(), -1.0};
+  check(mixed);
+  std::array<double, 4> s{}, c{};
+  ergohand::detail::sincos(mixed, s, c);
+  CHECK(s[1] == std::sin(3e7));
+  CHECK(std::isnan(s[2]));
+  CHECK(std::isnan(c[2]));
 }

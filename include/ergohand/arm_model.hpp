@@ -94,11 +94,12 @@ template <typename Scalar, typename Derived>
 void right_arm_forward(const ArmModel<Scalar>& model, const Eigen::MatrixBase<Derived>& q,
                        ArmFrames<Scalar>& out, bool apply_correction = true) noexcept {
   // The sines and cosines first: they do not depend on the chain, so they pipeline.
-  std::array<Scalar, kNumJoints> sines, cosines;
+  std::array<Scalar, kNumJoints> thetas, sines, cosines;
   for (int i = 0; i < kNumJoints; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    sincos(model.dh[k].theta(Scalar(q(i))), sines[k], cosines[k]);
+    thetas[k] = model.dh[k].theta(Scalar(q(i)));
   }
+  sincos(thetas, sines, cosines);
   Matrix3<Scalar> R = B_R_dh0<Scalar>();
   Vector3<Scalar> o = Vector3<Scalar>::Zero();
   out.origin[0] = o;
