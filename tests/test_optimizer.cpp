@@ -132,6 +132,49 @@ TEST_CASE("1000 random feasible problems: feasible, wrist kept, no worse than mu
   CHECK(no_worse >= kProblems * 997 / 1000);
 }
 
+TEST_CASE("the mirror-branch start finds better optima that the other starts miss",
+          "[optimizer][mirror]") {
+  // The mirror start only adds a candidate, so it can never make a solve worse; the test is
+  // that it does find better basins (about 3 in 1000 random problems, docs/optimisation.md).
+  std::mt19937 rng(424242);
+  SolverOptions without = patient();
+  without.mirror_start = false;
+  HandoverOptimizer with_mirror(patient()), no_mirror(without);
+  int better = 0, worse = 0, from_mirror = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const HandoverProblemd p = test::random_feasible_problem(rng, k).problem;
+    const Solution a = with_mirror.solve(p);
+    const Solution b = no_mirror.solve(p);
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    if (a.objective < b.objective - 1e-6 * (1.0 + b.objective)) ++better;
+    if (a.objective > b.objective + 1e-9) ++worse;
+    if (a.path == SolvePath::SqpRestart && a.objective < b.objective - 1e-9) ++from_mirror;
+  }
+  WARN("mirror start better on " << better << " / 1000");
+  CHECK(better >= 1);
+  CHECK(from_mirror == better);
+  CHECK(worse == 0);
+}
+
+TEST_CASE("SolverOptions::thorough adds the AUGLAG attempt and is never worse",
+          "[optimizer][thorough]") {
+  CHECK_FALSE(SolverOptions{}.cold_auglag);
+  CHECK(SolverOptions::thorough().cold_auglag);
+  SolverOptions thorough = SolverOptions::thorough();
+  thorough.max_time_s = patient().max_time_s;
+  HandoverOptimizer slow(thorough), fast(patient());
+  std::mt19937 rng(5);
+  for (int k = 0; k < 40; ++k) {
+    const HandoverProblemd p = test::random_feasible_problem(rng, k).problem;
+    const Solution a = slow.solve(p);
+    const Solution b = fast.solve(p);
+    REQUIRE(a.ok());
+    CHECK(a.objective <= b.objective + 1e-9);
+    CHECK(a.evaluations > b.evaluations);  // the AUGLAG attempt ran
+  }
+}
+
 TEST_CASE("warm starts track a moving user", "[optimizer][warm]") {
   std::mt19937 rng(7);
   HandoverOptimizer opt(patient());

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // detail/sqp.hpp on problems with known solutions: linear and nonlinear constraints, bounds,
-// an inconsistent linearisation (the elastic step), and the Hessian kept between solves.
+// an inconsistent linearisation (the elastic step), the Hessian kept between solves, and the
+// early exits from starts that cannot reach the constraints.
 #include <ergohand/detail/sqp.hpp>
 
 #include <catch2/catch.hpp>
@@ -125,4 +126,42 @@ TEST_CASE("SQP honours its evaluation budget and reports a failed evaluation", "
   } broken;
   CHECK(sqp.solve(broken, y, kLower, kUpper, {}, evaluations) ==
         ergohand::detail::SqpResult::NumericFailure);
+}
+
+TEST_CASE("a locally infeasible start is given up at once, not after the whole budget",
+          "[sqp]") {
+  // Outside the circle of radius 2, from its centre, with the objective's minimum there too:
+  // the constraint's gradient vanishes, no step can reduce the violation (the elastic QP
+  // relaxes it fully), and the objective does not move y either.
+  Sqp sqp;
+  Circle p;
+  p.outside = true;
+  p.r = 2;
+  p.a = p.b = 0.0;
+  Vector y(0, 0);
+  int evaluations = 0;
+  CHECK(sqp.solve(p, y, kLower, kUpper, {}, evaluations) ==
+        ergohand::detail::SqpResult::QpInfeasible);
+  CHECK(evaluations <= 4);  // the budget is 100
+}
+
+TEST_CASE("an unreachable equality stops as stalled well within the budget", "[sqp]") {
+  // h = y0² + y1² + 1 never vanishes: its linearisation can always be met, but every step
+  // lands at a violation of at least 1, so the violation stops falling.
+  struct Unreachable : Circle {
+    [[nodiscard]] int num_equalities() const { return 1; }
+    [[nodiscard]] int num_inequalities() const { return 0; }
+    [[nodiscard]] double equality(int) const { return y.squaredNorm() + 1.0; }
+    [[nodiscard]] Vector equality_gradient(int) const { return 2.0 * y; }
+  } p;
+  Sqp sqp;
+  Vector y(0.7, -0.4);
+  int evaluations = 0;
+  ergohand::detail::SqpSettings settings;
+  settings.max_evaluations = 400;
+  const auto r = sqp.solve(p, y, kLower, kUpper, settings, evaluations);
+  INFO("result " << static_cast<int>(r) << " after " << evaluations << " evaluations");
+  CHECK((r == ergohand::detail::SqpResult::Stalled ||
+         r == ergohand::detail::SqpResult::QpInfeasible));
+  CHECK(evaluations < 100);
 }

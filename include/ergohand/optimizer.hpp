@@ -12,6 +12,7 @@
 #include <nlopt.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <limits>
@@ -175,7 +176,8 @@ class HandoverOptimizer {
   void set_options(const SolverOptions& o) noexcept { options_ = o; }
 
   /// Cold solve: the SQP from the measured posture, the nominal posture and their midpoint
-  /// (SolverOptions::cold_starts) and from the mirror branch of the best of them
+  /// (SolverOptions::cold_starts; the midpoint only when the first two found different
+  /// optima) and from the mirror branch of the best of them
   /// (SolverOptions::mirror_start), every start clamped into the impaired bounds; NLopt
   /// SLSQP from the starts where the SQP failed when none reached a feasible optimum; the best
   /// feasible optimum is kept.
@@ -192,6 +194,8 @@ class HandoverOptimizer {
  private:
   using Clock = std::chrono::steady_clock;
   using JointMatrix = Eigen::Matrix<double, kNumJoints, kNumJoints>;
+  /// [rad] two converged SQP runs closer than this found the same optimum.
+  static constexpr double kSameOptimum = 1e-5;
 
   struct Attempt {
     JointVectord q{JointVectord::Zero()};
@@ -272,15 +276,24 @@ class HandoverOptimizer {
       const Attempt a = run_sqp(q0, path);
       if (better(a, best)) best_hessian = sqp_.hessian();
       consider(a);
-      return is_feasible(a) && a.converged();
+      return a;
     };
+    const auto succeeded = [&](const Attempt& a) { return is_feasible(a) && a.converged(); };
     std::uint32_t sqp_failed = 0;  // bit i: the SQP failed from start i
+    std::array<Attempt, 2> first{};  // the SQP runs from q_m and q_n
     for (int i = 0; i < num_starts && !budget_exhausted(); ++i) {
+      // The midpoint of q_m and q_n is skipped when both led to the same optimum: it lies in
+      // that basin too in practice (the test and benchmark problems find no exception).
+      if (i == 2 && succeeded(first[0]) && succeeded(first[1]) &&
+          (first[0].q - first[1].q).cwiseAbs().maxCoeff() <= kSameOptimum)
+        continue;
       if (!options_.own_sqp) {
         consider(run(slsqp_, start_point(i), i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
-      } else if (!sqp_from(start_point(i), i == 0 ? SolvePath::Sqp : SolvePath::SqpRestart)) {
-        sqp_failed |= i < 32 ? (1u << i) : 0u;
+        continue;
       }
+      const Attempt a = sqp_from(start_point(i), i == 0 ? SolvePath::Sqp : SolvePath::SqpRestart);
+      if (i < 2) first[static_cast<std::size_t>(i)] = a;
+      if (!succeeded(a)) sqp_failed |= i < 32 ? (1u << i) : 0u;
     }
     if (options_.own_sqp && !warm && options_.mirror_start && solved() && !budget_exhausted())
       sqp_from(mirror_branch(problem, best.q), SolvePath::SqpRestart);

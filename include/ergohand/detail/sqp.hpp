@@ -35,7 +35,7 @@ enum class SqpResult {
   /// local model cannot reduce the violation at all: a locally infeasible start.
   QpInfeasible,
   LineSearchFailed,  ///< no step decreased the merit function
-  Stalled,           ///< infeasible, and the violation fell by < 20 % over 8 iterations
+  Stalled,           ///< infeasible, and the violation fell by < 20 % over 16 evaluations
   MaxEvaluations,
   NumericFailure,  ///< a non-finite value, or the evaluator asked to stop
 };
@@ -71,7 +71,7 @@ class Sqp {
     if (!evaluate(y)) return SqpResult::NumericFailure;
     const int me = p.num_equalities(), mi = p.num_inequalities();
     double mu = 1.0;
-    int iterations = 0, unrelaxable = 0;
+    int unrelaxable = 0, checkpoint = 0;
     double violation_checkpoint = std::numeric_limits<double>::infinity();
     for (;;) {
       // The local QP in the step d: rows [equalities; inequalities; lower; upper bounds].
@@ -104,10 +104,11 @@ class Sqp {
       const bool infeasible = violation0 > settings.constraint_tolerance;
       unrelaxable = tau_ >= 1.0 - 1e-9 ? unrelaxable + 1 : 0;
       if (unrelaxable >= 2) return SqpResult::QpInfeasible;
-      if (++iterations % kStallWindow == 0) {
+      if (evaluations - checkpoint >= kStallWindow) {
         if (infeasible && violation0 > kStallRatio * violation_checkpoint)
           return SqpResult::Stalled;
         violation_checkpoint = violation0;
+        checkpoint = evaluations;
       }
       const double step = d.cwiseAbs().maxCoeff();
       const double y_scale = std::max(1.0, y.cwiseAbs().maxCoeff());
@@ -223,7 +224,7 @@ class Sqp {
     return out;
   }
 
-  static constexpr int kStallWindow = 8;
+  static constexpr int kStallWindow = 16;
   static constexpr double kStallRatio = 0.8;
 
   using ElasticQp = DenseQp<N + 1, kMaxRows + 2>;
