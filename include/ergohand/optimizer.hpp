@@ -99,7 +99,7 @@ struct SolverOptions {
   /// Cold solves then run the SQP once more from the mirror branch of the best optimum so
   /// far: its trunk flexion, shoulder abduction and shoulder flexion reflected about the
   /// nominal posture (the arm reaching the same point from the other side). On random
-  /// problems this finds a better basin about once in 300 solves (docs/optimisation.md §6).
+  /// problems this finds a better basin about once in 300 solves (docs/optimisation.md §2, §4).
   bool mirror_start{true};
   /// Cold solves also run AUGLAG + LBFGS from the measured posture and polish its result
   /// with SLSQP. Off by default: it costs ~150 evaluations and, with the mirror start, no
