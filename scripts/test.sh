@@ -20,7 +20,7 @@ run_suite() {
 run_suite release -DCMAKE_BUILD_TYPE=Release -DERGOHAND_BUILD_BENCHMARKS=ON
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite sanitize -DCMAKE_BUILD_TYPE=Debug -DERGOHAND_SANITIZE=address,undefined \
-  -DERGOHAND_BUILD_PACKAGE_TESTS=OFF
+  -DERGOHAND_BUILD_PACKAGE_TESTS=OFF -DERGOHAND_CHECK_HEADERS_ALONE=OFF
 "$root/build/release/examples/quickstart/ergohand_quickstart" >/dev/null
 bash "$root/scripts/fuzz.sh"
 echo "=== ergohand: all suites passed ==="

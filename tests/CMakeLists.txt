@@ -44,22 +44,26 @@ add_executable(test_odr test_odr_a.cpp test_odr_b.cpp)
 target_link_libraries(test_odr PRIVATE ergohand_test_main)
 catch_discover_tests(test_odr TEST_PREFIX "test_odr:" PROPERTIES LABELS structure)
 
-# Every public header compiles on its own: one generated translation unit per header.
-file(GLOB_RECURSE ERGOHAND_PUBLIC_HEADERS CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/include/ergohand/*.hpp)
-set(ERGOHAND_HEADER_TUS "")
-foreach(header IN LISTS ERGOHAND_PUBLIC_HEADERS)
-  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${header})
-  string(MAKE_C_IDENTIFIER ${rel} id)
-  set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${id}.cpp)
-  file(CONFIGURE OUTPUT ${tu} CONTENT "#include <${rel}>\n#include <${rel}>\n")
-  list(APPEND ERGOHAND_HEADER_TUS ${tu})
-endforeach()
-add_library(test_headers_alone OBJECT ${ERGOHAND_HEADER_TUS})
-target_link_libraries(test_headers_alone PRIVATE ergohand::ergohand ergohand_dev_flags)
-add_test(NAME structure:headers_compile_alone
-         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target test_headers_alone)
-set_tests_properties(structure:headers_compile_alone PROPERTIES LABELS structure)
+# Every public header compiles on its own: one generated translation unit per header. A
+# property of the sources, not of the build: the sanitizer suite turns it off.
+option(ERGOHAND_CHECK_HEADERS_ALONE "Compile every public header on its own" ON)
+if(ERGOHAND_CHECK_HEADERS_ALONE)
+  file(GLOB_RECURSE ERGOHAND_PUBLIC_HEADERS CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/include/ergohand/*.hpp)
+  set(ERGOHAND_HEADER_TUS "")
+  foreach(header IN LISTS ERGOHAND_PUBLIC_HEADERS)
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${header})
+    string(MAKE_C_IDENTIFIER ${rel} id)
+    set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${id}.cpp)
+    file(CONFIGURE OUTPUT ${tu} CONTENT "#include <${rel}>\n#include <${rel}>\n")
+    list(APPEND ERGOHAND_HEADER_TUS ${tu})
+  endforeach()
+  add_library(test_headers_alone OBJECT ${ERGOHAND_HEADER_TUS})
+  target_link_libraries(test_headers_alone PRIVATE ergohand::ergohand ergohand_dev_flags)
+  add_test(NAME structure:headers_compile_alone
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target test_headers_alone)
+  set_tests_properties(structure:headers_compile_alone PROPERTIES LABELS structure)
+endif()
 
 option(ERGOHAND_BUILD_PACKAGE_TESTS "Test install, find_package and add_subdirectory" ON)
 if(ERGOHAND_BUILD_PACKAGE_TESTS)

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
-/// The posture optimiser: NLopt SLSQP with analytic gradients, the library's own feasibility
-/// check after every solve, and fallbacks (AUGLAG + LBFGS, other starts) before a problem is
-/// declared infeasible (DESIGN.md §5; docs/optimisation.md).
+/// The posture optimiser: ergohand's own SQP (detail/sqp.hpp) with analytic gradients from
+/// several starts, the library's own feasibility check after every run, and NLopt fallbacks
+/// (SLSQP, AUGLAG + LBFGS, other starts) before a problem is declared infeasible (DESIGN.md §5;
+/// docs/optimisation.md).
 #pragma once
 
 #include <ergohand/detail/sqp.hpp>
@@ -185,7 +186,8 @@ class HandoverOptimizer {
     return solve_impl(problem, nullptr);
   }
   /// Warm solve, started from `warm_start` (typically the previous q*) clamped into the
-  /// impaired bounds. Real-time: no (NLopt allocates once per run); run it off the 1 kHz loop.
+  /// impaired bounds. Real-time: no (bounded by SolverOptions::max_time_s, and NLopt, which
+  /// allocates, runs when the SQP fails); run it off the 1 kHz loop.
   [[nodiscard]] Solution solve(const HandoverProblemd& problem,
                                const JointVectord& warm_start) noexcept {
     return solve_impl(problem, &warm_start);
