@@ -45,8 +45,9 @@ class DenseQp {
     active_count_ = 0;
     const double scale = 1.0 + g.cwiseAbs().maxCoeff();
     for (int i = 0; i < m; ++i) {  // violations are compared per unit normal
-      const double norm = A.row(i).norm();
-      inverse_norm_(i) = norm > 0.0 ? 1.0 / norm : 1.0;
+      // Bound rows are exact unit vectors: no square root and division for them.
+      const double squared = A.row(i).squaredNorm();
+      inverse_norm_(i) = squared == 1.0 || !(squared > 0.0) ? 1.0 : 1.0 / std::sqrt(squared);
     }
 
     for (int i = 0; i < num_equalities; ++i) {
@@ -140,17 +141,21 @@ class DenseQp {
 
   /// J_ = L⁻ᵀ for G = L Lᵀ (plain loops: Eigen's LLT and triangular solves take their
   /// dynamic-size kernels for an 8 × 8 matrix). False when G is not positive definite.
+  /// Divisions are by the N reciprocals of L's diagonal only: they were a quarter of the QP's
+  /// time when every entry divided.
   bool inverse_cholesky_transpose(const Matrix& G) noexcept {
     Matrix L = Matrix::Zero();
+    Vector inverse_diagonal;
     for (int j = 0; j < N; ++j) {
       double diagonal = G(j, j);
       for (int k = 0; k < j; ++k) diagonal -= L(j, k) * L(j, k);
       if (!(diagonal > 0.0)) return false;
       L(j, j) = std::sqrt(diagonal);
+      inverse_diagonal(j) = 1.0 / L(j, j);
       for (int i = j + 1; i < N; ++i) {
         double sum = G(i, j);
         for (int k = 0; k < j; ++k) sum -= L(i, k) * L(j, k);
-        L(i, j) = sum / L(j, j);
+        L(i, j) = sum * inverse_diagonal(j);
       }
     }
     // Column c of L⁻¹ by forward substitution; J = (L⁻¹)ᵀ, stored row by row.
@@ -159,7 +164,7 @@ class DenseQp {
       for (int i = c; i < N; ++i) {
         double sum = i == c ? 1.0 : 0.0;
         for (int k = c; k < i; ++k) sum -= L(i, k) * J_(c, k);
-        J_(c, i) = sum / L(i, i);
+        J_(c, i) = sum * inverse_diagonal(i);
       }
     }
     return true;
