@@ -175,6 +175,15 @@ TEST_CASE("SolverOptions::thorough adds the AUGLAG attempt and is never worse",
   }
 }
 
+TEST_CASE("many cold starts (more than 32) are accepted", "[optimizer]") {
+  SolverOptions many = patient();
+  many.cold_starts = 40;
+  HandoverOptimizer opt(many);
+  const Solution s = opt.solve(reachable_problem());
+  CHECK(s.ok());
+  CHECK(s.attempts >= 2);
+}
+
 TEST_CASE("warm starts track a moving user", "[optimizer][warm]") {
   std::mt19937 rng(7);
   HandoverOptimizer opt(patient());

@@ -115,7 +115,7 @@ struct SolverOptions {
   bool fallbacks{true};  ///< try AUGLAG + LBFGS and other starts when nothing is feasible
   int restarts{4};       ///< fallback SLSQP restarts after AUGLAG
 
-  /// The defaults plus the cold AUGLAG attempt: cold solves about 3× slower, for offline use
+  /// The defaults plus the cold AUGLAG attempt: cold solves about 4× slower, for offline use
   /// where the last basin matters more than time (docs/performance.md).
   [[nodiscard]] static SolverOptions thorough() noexcept {
     SolverOptions o;
@@ -285,7 +285,8 @@ class HandoverOptimizer {
     std::array<Attempt, 2> first{};  // the SQP runs from q_m and q_n
     for (int i = 0; i < num_starts && !budget_exhausted(); ++i) {
       // The midpoint of q_m and q_n is skipped when both led to the same optimum: it lies in
-      // that basin too in practice (the test and benchmark problems find no exception).
+      // that basin too in practice (on the benchmark problems and the test seed always; on
+      // one other seed of 1000 random problems it would have found one better optimum).
       if (i == 2 && succeeded(first[0]) && succeeded(first[1]) &&
           (first[0].q - first[1].q).cwiseAbs().maxCoeff() <= kSameOptimum)
         continue;
@@ -300,7 +301,7 @@ class HandoverOptimizer {
     if (options_.own_sqp && !warm && options_.mirror_start && solved() && !budget_exhausted())
       sqp_from(mirror_branch(problem, best.q), SolvePath::SqpRestart);
     for (int i = 0; i < num_starts && !solved() && !budget_exhausted(); ++i)
-      if (sqp_failed & (1u << i))
+      if (i < 32 && (sqp_failed & (1u << i)) != 0u)
         consider(run(slsqp_, start_point(i), i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
     // The next warm solve continues with the curvature of the best start.
     if (options_.own_sqp && !warm) sqp_.reset_hessian(best_hessian);
