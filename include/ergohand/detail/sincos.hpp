@@ -32,7 +32,6 @@ constexpr double kTwoOverPi = 6.36619772367581382433e-01;
 constexpr double kPio2Hi = 1.57079632673412561417e+00;  // first 33 bits of π/2
 constexpr double kPio2Lo = 6.07710050650619224932e-11;  // π/2 − kPio2Hi
 constexpr double kRound = 6755399441055744.0;           // 1.5 · 2^52: rounds to an integer
-constexpr std::uint64_t kSignBit = std::uint64_t{1} << 63;
 
 /// The kernel on one lane type: D is double (U std::uint64_t) or a GCC vector of doubles
 /// (U the vector of uint64 of the same size); `bits` reinterprets D as U and back.
