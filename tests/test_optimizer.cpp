@@ -136,12 +136,18 @@ TEST_CASE("the mirror-branch start finds better optima that the other starts mis
           "[optimizer][mirror]") {
   // The mirror start only adds a candidate, so it can never make a solve worse; the test is
   // that it does find better basins (about 3 in 1000 random problems, docs/optimisation.md).
+  // Sanitizer builds look for memory errors on fewer problems, too few to expect a find.
+#ifdef ERGOHAND_SANITIZED
+  constexpr int kProblems = 100;
+#else
+  constexpr int kProblems = 1000;
+#endif
   std::mt19937 rng(424242);
   SolverOptions without = patient();
   without.mirror_start = false;
   HandoverOptimizer with_mirror(patient()), no_mirror(without);
   int better = 0, worse = 0, from_mirror = 0;
-  for (int k = 0; k < 1000; ++k) {
+  for (int k = 0; k < kProblems; ++k) {
     const HandoverProblemd p = test::random_feasible_problem(rng, k).problem;
     const Solution a = with_mirror.solve(p);
     const Solution b = no_mirror.solve(p);
@@ -151,8 +157,10 @@ TEST_CASE("the mirror-branch start finds better optima that the other starts mis
     if (a.objective > b.objective + 1e-9) ++worse;
     if (a.path == SolvePath::SqpRestart && a.objective < b.objective - 1e-9) ++from_mirror;
   }
-  WARN("mirror start better on " << better << " / 1000");
+  WARN("mirror start better on " << better << " / " << kProblems);
+#ifndef ERGOHAND_SANITIZED
   CHECK(better >= 1);
+#endif
   CHECK(from_mirror == better);
   CHECK(worse == 0);
 }
