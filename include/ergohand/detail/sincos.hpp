@@ -33,10 +33,19 @@ constexpr double kPio2Hi = 1.57079632673412561417e+00;  // first 33 bits of π/2
 constexpr double kPio2Lo = 6.07710050650619224932e-11;  // π/2 − kPio2Hi
 constexpr double kRound = 6755399441055744.0;           // 1.5 · 2^52: rounds to an integer
 
+/// The bits of `from` as a `To` of the same size.
+template <typename To, typename From>
+inline To bit_cast(const From& from) noexcept {
+  static_assert(sizeof(To) == sizeof(From), "bit_cast between types of different sizes");
+  To to;
+  std::memcpy(&to, &from, sizeof to);
+  return to;
+}
+
 /// The kernel on one lane type: D is double (U std::uint64_t) or a GCC vector of doubles
-/// (U the vector of uint64 of the same size); `bits` reinterprets D as U and back.
-template <typename D, typename U, typename Bits>
-inline void evaluate(const D& theta, D& s, D& c, Bits bits) noexcept {
+/// (U the vector of uint64 of the same size).
+template <typename D, typename U>
+inline void evaluate(const D& theta, D& s, D& c) noexcept {
   const D t = theta * kTwoOverPi + kRound;
   const D kd = t - kRound;  // the nearest integer k to θ / (π/2)
   const D r = (theta - kd * kPio2Hi) - kd * kPio2Lo;
@@ -61,44 +70,19 @@ inline void evaluate(const D& theta, D& s, D& c, Bits bits) noexcept {
   // negative k. Odd quadrants swap the kernels; sin is negative in quadrants 2 and 3, cos in
   // 1 and 2. Bit operations rather than branches or table look-ups, so that lanes stay
   // independent: FK angles land in any quadrant.
-  const U k = bits.to_u(t);
+  const U k = bit_cast<U>(t);
   const U swap = U{} - (k & 1u);  // all ones when k is odd
-  const U sr_bits = bits.to_u(sr), cr_bits = bits.to_u(cr);
+  const U sr_bits = bit_cast<U>(sr), cr_bits = bit_cast<U>(cr);
   const U sin_sign = (k & 2u) << 62;
   const U cos_sign = ((k + 1u) & 2u) << 62;
-  s = bits.to_d(((sr_bits & ~swap) | (cr_bits & swap)) ^ sin_sign);
-  c = bits.to_d(((cr_bits & ~swap) | (sr_bits & swap)) ^ cos_sign);
+  s = bit_cast<D>(((sr_bits & ~swap) | (cr_bits & swap)) ^ sin_sign);
+  c = bit_cast<D>(((cr_bits & ~swap) | (sr_bits & swap)) ^ cos_sign);
 }
-
-struct ScalarBits {
-  static std::uint64_t to_u(double x) noexcept {
-    std::uint64_t u;
-    std::memcpy(&u, &x, sizeof u);
-    return u;
-  }
-  static double to_d(std::uint64_t u) noexcept {
-    double x;
-    std::memcpy(&x, &u, sizeof x);
-    return x;
-  }
-};
 
 #if defined(__GNUC__)  // GCC and Clang: two lanes per SSE2 (or NEON) register
 #define ERGOHAND_SINCOS_VECTOR 1
 typedef double Double2 __attribute__((vector_size(16)));
 typedef std::uint64_t Uint2 __attribute__((vector_size(16)));
-struct VectorBits {
-  static Uint2 to_u(Double2 x) noexcept {
-    Uint2 u;
-    std::memcpy(&u, &x, sizeof u);
-    return u;
-  }
-  static Double2 to_d(Uint2 u) noexcept {
-    Double2 x;
-    std::memcpy(&x, &u, sizeof x);
-    return x;
-  }
-};
 #endif
 }  // namespace sincos_kernel
 
@@ -108,7 +92,7 @@ inline void sincos(double theta, double& s, double& c) noexcept {
     c = std::cos(theta);
     return;
   }
-  sincos_kernel::evaluate<double, std::uint64_t>(theta, s, c, sincos_kernel::ScalarBits{});
+  sincos_kernel::evaluate<double, std::uint64_t>(theta, s, c);
 }
 
 /// sin and cos of N angles at once, bit for bit the results of N calls of sincos(θ_i): with
@@ -117,17 +101,16 @@ inline void sincos(double theta, double& s, double& c) noexcept {
 template <std::size_t N>
 inline void sincos(const std::array<double, N>& theta, std::array<double, N>& s,
                    std::array<double, N>& c) noexcept {
+#ifdef ERGOHAND_SINCOS_VECTOR
   bool in_range = true;
   for (const double t : theta) in_range = in_range && std::abs(t) < sincos_kernel::kLimit;
-#ifdef ERGOHAND_SINCOS_VECTOR
   if (in_range) {
     using sincos_kernel::Double2;
     std::size_t i = 0;
     for (; i + 2 <= N; i += 2) {
       Double2 t, sv, cv;
       std::memcpy(&t, &theta[i], sizeof t);
-      sincos_kernel::evaluate<Double2, sincos_kernel::Uint2>(t, sv, cv,
-                                                             sincos_kernel::VectorBits{});
+      sincos_kernel::evaluate<Double2, sincos_kernel::Uint2>(t, sv, cv);
       std::memcpy(&s[i], &sv, sizeof sv);
       std::memcpy(&c[i], &cv, sizeof cv);
     }
@@ -135,7 +118,6 @@ inline void sincos(const std::array<double, N>& theta, std::array<double, N>& s,
     return;
   }
 #endif
-  (void)in_range;
   for (std::size_t i = 0; i < N; ++i) sincos(theta[i], s[i], c[i]);
 }
 
