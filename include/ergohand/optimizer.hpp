@@ -260,7 +260,8 @@ class HandoverOptimizer {
     const auto consider = [&](const Attempt& a) {
       if (better(a, best)) best = a;
     };
-    const auto solved = [&] { return is_feasible(best) && best.converged(); };
+    const auto succeeded = [&](const Attempt& a) { return is_feasible(a) && a.converged(); };
+    const auto solved = [&] { return succeeded(best); };
     const auto start_point = [&](int i) { return start(problem, warm, i); };
     const auto auglag_then_polish = [&] {
       const Attempt a = run(auglag_, start_point(0), SolvePath::Auglag);
@@ -280,8 +281,11 @@ class HandoverOptimizer {
       consider(a);
       return a;
     };
-    const auto succeeded = [&](const Attempt& a) { return is_feasible(a) && a.converged(); };
-    std::uint32_t sqp_failed = 0;  // bit i: the SQP failed from start i
+    const auto slsqp_from_start = [&](int i) {
+      consider(run(slsqp_, start_point(i), i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
+    };
+    // Bit i: the SQP failed from start i (starts after the 32nd are not retried with NLopt).
+    std::uint32_t sqp_failed = 0;
     std::array<Attempt, 2> first{};  // the SQP runs from q_m and q_n
     for (int i = 0; i < num_starts && !budget_exhausted(); ++i) {
       // The midpoint of q_m and q_n is skipped when both led to the same optimum: it lies in
@@ -291,7 +295,7 @@ class HandoverOptimizer {
           (first[0].q - first[1].q).cwiseAbs().maxCoeff() <= kSameOptimum)
         continue;
       if (!options_.own_sqp) {
-        consider(run(slsqp_, start_point(i), i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
+        slsqp_from_start(i);
         continue;
       }
       const Attempt a = sqp_from(start_point(i), i == 0 ? SolvePath::Sqp : SolvePath::SqpRestart);
@@ -301,8 +305,7 @@ class HandoverOptimizer {
     if (options_.own_sqp && !warm && options_.mirror_start && solved() && !budget_exhausted())
       sqp_from(mirror_branch(problem, best.q), SolvePath::SqpRestart);
     for (int i = 0; i < num_starts && !solved() && !budget_exhausted(); ++i)
-      if (i < 32 && (sqp_failed & (1u << i)) != 0u)
-        consider(run(slsqp_, start_point(i), i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
+      if (i < 32 && (sqp_failed & (1u << i)) != 0u) slsqp_from_start(i);
     // The next warm solve continues with the curvature of the best start.
     if (options_.own_sqp && !warm) sqp_.reset_hessian(best_hessian);
     // A feasible point where SLSQP stopped on its per-attempt cap: continue from it.
