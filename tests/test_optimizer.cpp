@@ -45,6 +45,14 @@ SolverOptions patient() {
   return o;
 }
 
+/// Problems per random-problem test. Sanitizer builds (Debug, ~20× slower) look for memory
+/// errors, not statistics: fewer runs.
+#ifdef ERGOHAND_SANITIZED
+constexpr int kRandomProblems = 100;
+#else
+constexpr int kRandomProblems = 1000;
+#endif
+
 HandoverProblemd reachable_problem() {
   std::mt19937 rng(99);
   return test::random_feasible_problem(rng, 0).problem;
@@ -70,12 +78,7 @@ TEST_CASE("optimiser contract: non-copyable, noexcept solve", "[optimizer]") {
 
 TEST_CASE("1000 random feasible problems: feasible, wrist kept, no worse than multi-start",
           "[optimizer][random]") {
-  // Sanitizer builds (Debug, ~20× slower) look for memory errors, not statistics: fewer runs.
-#ifdef ERGOHAND_SANITIZED
-  constexpr int kProblems = 100;
-#else
-  constexpr int kProblems = 1000;
-#endif
+  constexpr int kProblems = kRandomProblems;
   constexpr int kReferenceStarts = 16;
   std::mt19937 rng(424242);
   HandoverOptimizer opt(patient());
@@ -136,12 +139,8 @@ TEST_CASE("the mirror-branch start finds better optima that the other starts mis
           "[optimizer][mirror]") {
   // The mirror start only adds a candidate, so it can never make a solve worse; the test is
   // that it does find better basins (about 3 in 1000 random problems, docs/optimisation.md).
-  // Sanitizer builds look for memory errors on fewer problems, too few to expect a find.
-#ifdef ERGOHAND_SANITIZED
-  constexpr int kProblems = 100;
-#else
-  constexpr int kProblems = 1000;
-#endif
+  // Sanitizer builds run fewer problems (kRandomProblems), too few to expect a find.
+  constexpr int kProblems = kRandomProblems;
   std::mt19937 rng(424242);
   SolverOptions without = patient();
   without.mirror_start = false;

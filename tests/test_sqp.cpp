@@ -41,6 +41,15 @@ struct Circle {
 
 const Vector kLower(-10, -10), kUpper(10, 10);
 
+/// Stay outside the circle of radius r, as close to (target, target) as possible.
+Circle outside_circle(double r, double target) {
+  Circle p;
+  p.outside = true;
+  p.r = r;
+  p.a = p.b = target;
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("SQP finds the constrained minimum on a circle", "[sqp]") {
@@ -80,10 +89,7 @@ TEST_CASE("an inconsistent linearisation takes the elastic step and still conver
   // the linearised constraint 2 yᵀd ≥ r² − ‖y‖² asks for d0 + d1 ≥ 39.9, which the bounds
   // (≤ 10) forbid, so the first QP is infeasible and only the elastic step can move.
   Sqp sqp;
-  Circle p;
-  p.outside = true;
-  p.r = 2;
-  p.a = p.b = 0.5;
+  Circle p = outside_circle(2, 0.5);
   Vector y(0.05, 0.05);
   REQUIRE((p.r * p.r - y.squaredNorm()) / (2 * 0.05) > 2 * 10.0);
   int evaluations = 0;
@@ -134,10 +140,7 @@ TEST_CASE("a locally infeasible start is given up at once, not after the whole b
   // the constraint's gradient vanishes, no step can reduce the violation (the elastic QP
   // relaxes it fully), and the objective does not move y either.
   Sqp sqp;
-  Circle p;
-  p.outside = true;
-  p.r = 2;
-  p.a = p.b = 0.0;
+  Circle p = outside_circle(2, 0.0);
   Vector y(0, 0);
   int evaluations = 0;
   CHECK(sqp.solve(p, y, kLower, kUpper, {}, evaluations) ==
