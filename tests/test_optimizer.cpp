@@ -273,7 +273,9 @@ TEST_CASE("invalid problems give InvalidInput naming the field", "[optimizer][va
   const auto expect = [&](const HandoverProblemd& p, const std::string& message_part) {
     const Solution s = opt.solve(p);
     CHECK(s.status == Status::InvalidInput);
-    CHECK_THAT(s.message, Catch::Contains(message_part));
+    CHECK_FALSE(s.validation.ok());
+    CHECK_THAT(s.validation.message(), Catch::Contains(message_part));
+    CHECK(s.message == s.validation.message());
     CHECK(s.path == SolvePath::None);
     CHECK(s.evaluations == 0);
   };
@@ -298,7 +300,8 @@ TEST_CASE("invalid problems give InvalidInput naming the field", "[optimizer][va
 
   const Solution s = opt.solve(good, JointVectord::Constant(nan));
   CHECK(s.status == Status::InvalidInput);
-  CHECK_THAT(s.message, Catch::Contains("warm_start"));
+  CHECK(s.validation.field == "warm_start");
+  CHECK(s.validation.reason == "must be finite");
   // The optimiser is still usable afterwards.
   CHECK(opt.solve(good).ok());
 }

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace ergohand {
 
@@ -128,7 +129,9 @@ struct SolverOptions {
 struct Solution {
   Status status{Status::InvalidInput};
   SolvePath path{SolvePath::None};
-  std::string message{};  ///< why, for InvalidInput ("field: reason"); empty otherwise
+  /// Why, for InvalidInput: the offending field and the reason; ok() (empty field) otherwise.
+  Validation validation{};
+  std::string message{};  ///< deprecated: validation.message(), kept for one release
   JointVectord q{JointVectord::Constant(std::numeric_limits<double>::quiet_NaN())};  ///< q* [rad]
   double objective{std::numeric_limits<double>::quiet_NaN()};                        ///< f(q*)
   double psi{std::numeric_limits<double>::quiet_NaN()};           ///< Ψ(q*) [rad²]
@@ -223,10 +226,12 @@ class HandoverOptimizer {
     try {
       if (Validation v = validate(problem); !v) {
         sol.message = v.message();
+        sol.validation = std::move(v);
         return finish_invalid(sol, t0);
       }
       if (warm && !all_finite(*warm)) {
-        sol.message = "warm_start: must be finite";
+        sol.validation = {"warm_start", "must be finite"};
+        sol.message = sol.validation.message();
         return finish_invalid(sol, t0);
       }
     } catch (...) {  // std::bad_alloc while building a message
