@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
 add_subdirectory(quickstart)
 add_subdirectory(xsens)
+add_subdirectory(basics)
 add_subdirectory(cli)
