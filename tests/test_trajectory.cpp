@@ -473,3 +473,184 @@ TEMPLATE_TEST_CASE("float trajectories work too", "[trajectory]", float, double)
     CHECK(x.angular_acceleration.norm() <= l.angular_acceleration * S(1.0001));
   }
 }
+
+TEST_CASE("run-time outcomes are returned as a status naming the field, never thrown",
+          "[trajectory]") {
+  const CartesianStated ok = rest_at(Eigen::Vector3d(0.3, 0, 0.4), Eigen::Quaterniond::Identity());
+  const CartesianPosed goal{Eigen::Vector3d(0.5, 0.1, 0.3), Eigen::Quaterniond::Identity()};
+  const PoseTrajectoryd before = PoseTrajectoryd::plan(ok, goal);
+  // Plans into a copy of `before` and checks that a failure leaves it unchanged.
+  const auto outcome = [&](const CartesianStated& s, const CartesianPosed& g,
+                           const CartesianLimitsd& l = {},
+                           const std::vector<CartesianPosed>& via = {}) {
+    PoseTrajectoryd out = before;
+    PlanResult r;
+    REQUIRE_NOTHROW(r = PoseTrajectoryd::plan(out, s, g, l, via));
+    if (!r) {
+      CHECK(out.duration() == before.duration());
+      CHECK(out.sample(0.0).pose == before.sample(0.0).pose);
+    }
+    return std::string(to_string(r.status)) + " " + r.error.message();
+  };
+  CHECK(outcome(ok, goal) == "ok : ");
+  CartesianStated s = ok;
+  s.position.z() = std::nan("");
+  CHECK(outcome(s, goal) == "invalid_input start.position: must be finite");
+  s = ok;
+  s.angular_acceleration.x() = -INFINITY;
+  CHECK(outcome(s, goal) == "invalid_input start.angular_acceleration: must be finite");
+  CartesianPosed g = goal;
+  g.orientation.coeffs().y() = std::nan("");
+  CHECK(outcome(ok, g) == "invalid_input target.orientation: must be finite");
+  g = goal;
+  g.position.y() = std::nan("");
+  CHECK(outcome(ok, goal, {}, {goal, g}) == "invalid_input via[1].position: must be finite");
+  s = ok;
+  s.velocity = Eigen::Vector3d(0, 1.8, 0);
+  CHECK_THAT(outcome(s, goal), Catch::StartsWith("start_beyond_limits start.velocity: norm 1.8") &&
+                                   Catch::EndsWith("exceeds limits.velocity 1.700000"));
+  s = ok;
+  s.velocity = Eigen::Vector3d(1.69, 0, 0);
+  s.acceleration = Eigen::Vector3d(13, 0, 0);
+  CHECK_THAT(outcome(s, goal),
+             Catch::StartsWith("start_unstoppable start.acceleration: cannot be brought to zero"));
+  s = ok;
+  s.angular_velocity = Eigen::Vector3d(0, 2.49, 0);
+  s.angular_acceleration = Eigen::Vector3d(0, 25, 0);
+  CHECK_THAT(outcome(s, goal), Catch::StartsWith("start_unstoppable start.angular_acceleration: "
+                                                 "cannot be brought to zero"));
+  // Setup-time misuse still throws.
+  PoseTrajectoryd out;
+  CartesianLimitsd bad;
+  bad.jerk = 0;
+  CHECK_THROWS_WITH((void)PoseTrajectoryd::plan(out, ok, goal, bad),
+                    Catch::StartsWith("limits.jerk: must be a finite positive"));
+  CHECK_THROWS_WITH((void)PoseTrajectoryd::plan(out, ok, goal, {}, {5, goal}),
+                    Catch::StartsWith("via: at most 4"));
+  CHECK(std::string(to_string(PlanStatus::Ok)) == "ok");
+  CHECK(std::string(to_string(PlanStatus::InvalidInput)) == "invalid_input");
+  CHECK(std::string(to_string(PlanStatus::StartBeyondLimits)) == "start_beyond_limits");
+  CHECK(std::string(to_string(PlanStatus::StartUnstoppable)) == "start_unstoppable");
+}
+
+TEST_CASE("re-planning a moving robot with lower limits gets start_beyond_limits for each quantity",
+          "[trajectory]") {
+  // A fast move with the Panda's limits, then the states it passes through re-planned with the
+  // comfort limits (0.25 m/s, 1 m/s², 0.5 rad/s, 2 rad/s²): each is beyond them.
+  const CartesianStated s0 =
+      rest_at(Eigen::Vector3d(0.3, -0.3, 0.4), Eigen::Quaterniond::Identity());
+  const CartesianPosed g{Eigen::Vector3d(0.5, 0.3, 0.3),
+                         Eigen::Quaterniond(Eigen::AngleAxisd(2.0, Eigen::Vector3d::UnitZ()))};
+  const PoseTrajectoryd fast = PoseTrajectoryd::plan(s0, g);
+  const CartesianLimitsd comfort = CartesianLimitsd::comfort();
+  const auto field_at = [&](double t, CartesianStated s) {
+    PoseTrajectoryd out;
+    PlanResult r;
+    REQUIRE_NOTHROW(r = PoseTrajectoryd::plan(out, s, g, comfort));
+    INFO("state at t = " << t);
+    CHECK(r.status == PlanStatus::StartBeyondLimits);
+    CHECK_FALSE(r);
+    return r.error.field;
+  };
+  // Early on the acceleration exceeds 1 m/s² (checked after the velocity, still below 0.25 m/s).
+  CartesianStated s = fast.state(0.02);
+  REQUIRE(s.velocity.norm() < comfort.velocity);
+  REQUIRE(s.acceleration.norm() > comfort.acceleration);
+  CHECK(field_at(0.02, s) == "start.acceleration");
+  s = fast.state(0.5 * fast.duration());
+  REQUIRE(s.velocity.norm() > comfort.velocity);
+  CHECK(field_at(0.5, s) == "start.velocity");
+  // The angular quantities alone: the linear ones zeroed.
+  s = fast.state(0.5 * fast.duration());
+  s.velocity.setZero();
+  s.acceleration.setZero();
+  s.angular_acceleration.setZero();
+  REQUIRE(s.angular_velocity.norm() > comfort.angular_velocity);
+  CHECK(field_at(0.5, s) == "start.angular_velocity");
+  s = fast.state(0.02);
+  s.velocity.setZero();
+  s.acceleration.setZero();
+  s.angular_velocity.setZero();
+  REQUIRE(s.angular_acceleration.norm() > comfort.angular_acceleration);
+  CHECK(field_at(0.02, s) == "start.angular_acceleration");
+  // replan() into the trajectory itself: a bad target leaves it as it was.
+  PoseTrajectoryd tr = fast;
+  CartesianPosed far = g;
+  far.position.x() = 1e300;
+  const PlanResult r = tr.replan(tr, 0.3 * tr.duration(), far);
+  CHECK(r.status == PlanStatus::InvalidInput);
+  CHECK(r.error.field == "target.position");
+  CHECK(tr.duration() == fast.duration());
+  CHECK(tr.sample(0.1).pose == fast.sample(0.1).pose);
+  // And a good one re-plans in place, continuing from the state at that time.
+  const CartesianStated at = fast.state(0.3 * fast.duration());
+  REQUIRE(tr.replan(tr, 0.3 * tr.duration(), CartesianPosed{s0.position, s0.orientation}));
+  CHECK(tr.sample(0.0).position == at.position);
+  CHECK((tr.sample(0.0).velocity - at.velocity).norm() <= 1e-12);
+}
+
+TEST_CASE("positions the planner cannot represent are invalid_input naming the field",
+          "[trajectory]") {
+  const CartesianStated ok = rest_at(Eigen::Vector3d(0.3, 0, 0.4), Eigen::Quaterniond::Identity());
+  const CartesianPosed goal{Eigen::Vector3d(0.5, 0.1, 0.3), Eigen::Quaterniond::Identity()};
+  const auto outcome = [&](const CartesianStated& s, const CartesianPosed& g,
+                           const std::vector<CartesianPosed>& via = {}) {
+    PoseTrajectoryd out;
+    const PlanResult r = PoseTrajectoryd::plan(out, s, g, {}, via);
+    return std::string(to_string(r.status)) + " " + r.error.message();
+  };
+  // 1e300 m: its squared distance overflows (it used to give "ok", duration 0).
+  CartesianPosed g = goal;
+  g.position = Eigen::Vector3d(1e300, 0, 0);
+  CHECK(outcome(ok, g) ==
+        "invalid_input target.position: norm 1e+300 m exceeds the planner's bound of 1000 m");
+  g.position = Eigen::Vector3d(-1e200, 1e200, 1e200);
+  CHECK_THAT(outcome(ok, g), Catch::StartsWith("invalid_input target.position: norm 1.73205e+200"));
+  g.position = Eigen::Vector3d(0, 0, 1000.001);
+  CHECK_THAT(outcome(ok, g), Catch::StartsWith("invalid_input target.position: norm 1000"));
+  g.position = Eigen::Vector3d(0, 0, std::numeric_limits<double>::max());
+  CHECK_THAT(outcome(ok, g), Catch::StartsWith("invalid_input target.position: norm 1.79769e+308"));
+  CHECK_THAT(outcome(ok, goal, {g}), Catch::StartsWith("invalid_input via[0].position: norm"));
+  CartesianStated s = ok;
+  s.position = Eigen::Vector3d(0, -2e3, 0);
+  CHECK_THAT(outcome(s, goal), Catch::StartsWith("invalid_input start.position: norm 2000 m"));
+  // At the bound itself it plans, and ends at the target.
+  g.position = Eigen::Vector3d(0, 0, 1000);
+  s.position = Eigen::Vector3d(0, 0, -1000);
+  CHECK(outcome(s, g) == "ok : ");
+}
+
+TEST_CASE("the sample at t = duration is the target, over random and extreme moves",
+          "[trajectory]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  const CartesianLimitsd panda, comfort = CartesianLimitsd::comfort();
+  for (int trial = 0; trial < 200; ++trial) {
+    // Distances from 1e-12 m to the full 2000 m span of the bound; starts at rest or moving.
+    const double scale = trial % 4 == 0 ? 577.0 : std::pow(10.0, -12 + 14 * u(rng));
+    CartesianStated s = rest_at(random_vector(rng, 0.5), random_quaternion(rng));
+    CartesianPosed g{s.position + random_vector(rng, scale), random_quaternion(rng)};
+    if (trial % 4 == 1) g.orientation = Eigen::Quaterniond(-s.orientation.coeffs());
+    if (trial % 4 == 2)  // half a turn
+      g.orientation = s.orientation * Eigen::Quaterniond(0, 1, 0, 0);
+    if (g.position.norm() > PoseTrajectoryd::kMaxPosition)
+      g.position *= PoseTrajectoryd::kMaxPosition / g.position.norm();
+    const CartesianLimitsd& l = trial % 3 == 0 ? comfort : panda;
+    PoseTrajectoryd tr;
+    if (trial % 2 == 1) {  // from a moving state
+      const PoseTrajectoryd first =
+          PoseTrajectoryd::plan(s, {random_vector(rng, 0.5), random_quaternion(rng)}, l);
+      REQUIRE(first.replan(tr, u(rng) * first.duration(), g));
+    } else {
+      REQUIRE(PoseTrajectoryd::plan(tr, s, g, l));
+    }
+    const auto end = tr.sample(tr.duration());
+    INFO("trial " << trial << " distance scale " << scale);
+    CHECK((end.position - g.position).norm() <= 1e-9);
+    CHECK(angle_between(end.orientation, g.orientation) <= 1e-9);
+    // At rest (exactly so from rest; to rounding after a replan, whose last piece may be
+    // evaluated a rounding error before its end).
+    CHECK(end.velocity.norm() <= 1e-9);
+    CHECK(end.angular_velocity.norm() <= 1e-9);
+  }
+}
