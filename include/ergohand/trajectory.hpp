@@ -43,7 +43,7 @@ class PoseTrajectory {
   /// Pieces a motion to one goal may be re-planned into (see plan()).
   static constexpr int kPiecesPerGoal = 6;
   /// Bound on |position| of the start, the target and every via pose [m] (docs/trajectory.md
-  /// §5): a position beyond it is InvalidInput.
+  /// §6): a position beyond it is InvalidInput.
   static constexpr double kMaxPosition = 1e3;
   using Limits = CartesianLimits<Scalar>;
   using Pose = CartesianPose<Scalar>;
@@ -244,7 +244,7 @@ class PoseTrajectory {
   }
 
   /// A position must be finite and within kMaxPosition of R's origin: beyond it the planner's
-  /// squared distances and times lose the target (docs/trajectory.md §5).
+  /// squared distances and times lose the target (docs/trajectory.md §6).
   static PlanResult check_position(const Vector3<Scalar>& p, int goal, int n) {
     if (!p.allFinite())
       return failure(PlanStatus::InvalidInput, goal_name(goal, n) + ".position", "must be finite");
