@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <random>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 using namespace ergohand;
@@ -60,10 +62,11 @@ HandoverProblemd reachable_problem() {
 
 }  // namespace
 
-TEST_CASE("optimiser contract: non-copyable, noexcept solve", "[optimizer]") {
+TEST_CASE("optimiser contract: non-copyable, movable, noexcept solve", "[optimizer]") {
   STATIC_REQUIRE_FALSE(std::is_copy_constructible<HandoverOptimizer>::value);
   STATIC_REQUIRE_FALSE(std::is_copy_assignable<HandoverOptimizer>::value);
-  STATIC_REQUIRE_FALSE(std::is_move_constructible<HandoverOptimizer>::value);
+  STATIC_REQUIRE(std::is_nothrow_move_constructible<HandoverOptimizer>::value);
+  STATIC_REQUIRE(std::is_nothrow_move_assignable<HandoverOptimizer>::value);
   HandoverOptimizer opt;
   const HandoverProblemd p;
   STATIC_REQUIRE(noexcept(opt.solve(p)));
@@ -74,6 +77,55 @@ TEST_CASE("optimiser contract: non-copyable, noexcept solve", "[optimizer]") {
   CHECK(std::string(to_string(Status::Infeasible)) == "infeasible");
   CHECK(std::string(to_string(Status::MaxTime)) == "max_time");
   CHECK(std::string(to_string(Status::SolverFailure)) == "solver_failure");
+}
+
+TEST_CASE("a moved optimiser solves as the original would; a moved-from one is reusable",
+          "[optimizer][move]") {
+  const HandoverProblemd p = reachable_problem();
+  HandoverOptimizer reference(patient());
+  const Solution expected = reference.solve(p);
+  REQUIRE(expected.ok());
+  const auto same = [&](const Solution& s) {
+    CHECK(s.status == expected.status);
+    CHECK(s.path == expected.path);
+    CHECK(s.q == expected.q);  // same arithmetic, bit for bit
+    CHECK(s.evaluations == expected.evaluations);
+  };
+
+  SECTION("move construction, after a solve (NLopt's callbacks registered)") {
+    HandoverOptimizer a(patient());
+    (void)a.solve(p);
+    HandoverOptimizer b(std::move(a));
+    same(b.solve(p));
+    // The NLopt fallback runs through the callbacks: they must reach b's state.
+    SolverOptions slsqp_only = patient();
+    slsqp_only.own_sqp = false;
+    b.set_options(slsqp_only);
+    HandoverOptimizer c(slsqp_only);
+    const Solution from_c = c.solve(p);
+    const Solution from_b = b.solve(p);
+    CHECK((from_b.path == SolvePath::Slsqp || from_b.path == SolvePath::SlsqpRestart));
+    CHECK(from_b.path == from_c.path);
+    CHECK(from_b.q == from_c.q);
+    CHECK(from_b.evaluations == from_c.evaluations);
+  }
+  SECTION("move assignment") {
+    HandoverOptimizer a(patient());
+    HandoverOptimizer b(patient());
+    (void)b.solve(p);
+    b = std::move(a);
+    same(b.solve(p));
+    // The moved-from optimiser can be assigned to and used again.
+    a = HandoverOptimizer(patient());
+    same(a.solve(p));
+  }
+  SECTION("a moved-from optimiser is destructible and still solves") {
+    auto a = std::make_unique<HandoverOptimizer>(patient());
+    HandoverOptimizer b(std::move(*a));
+    same(a->solve(p));  // rebuilds its state
+    a.reset();
+    same(b.solve(p));
+  }
 }
 
 TEST_CASE("1000 random feasible problems: feasible, wrist kept, no worse than multi-start",
