@@ -76,28 +76,43 @@ if(ERGOHAND_BUILD_EXAMPLES)
   find_package(nlohmann_json 3 REQUIRED CONFIG)
   # One executable per CLI command group; helpers/cli_runner.hpp spawns the binary.
   set(ERGOHAND_CLI_TESTS test_cli test_cli_stream test_cli_mvnx test_cli_metrics test_cli_plan)
+  # Real Xsens recordings, kept outside the repository for licence reasons. Tests that need
+  # them include tests/helpers/xsens_data.hpp, which makes a test case without the data exit
+  # with ERGOHAND_SKIP_RETURN_CODE: ctest reports it as skipped, not passed.
+  set(ergohand_xsens_default "")
+  if(IS_DIRECTORY "${PROJECT_SOURCE_DIR}/../shared/data/xsens")
+    get_filename_component(ergohand_xsens_default "${PROJECT_SOURCE_DIR}/../shared/data/xsens"
+                           ABSOLUTE)
+  endif()
+  set(ERGOHAND_XSENS_DATA_DIR "${ergohand_xsens_default}"
+      CACHE PATH "Folder of the Xsens sample recordings; empty: the tests that need them skip")
+  set(ERGOHAND_SKIP_RETURN_CODE 4)  # ergohand::test::kSkipReturnCode
+  add_library(ergohand_xsens_data INTERFACE)
+  target_compile_definitions(
+    ergohand_xsens_data INTERFACE ERGOHAND_XSENS_DATA_DIR="${ERGOHAND_XSENS_DATA_DIR}"
+                                  CATCH_CONFIG_EXTERNAL_INTERFACES)  # for its Catch2 listener
+  set(ERGOHAND_XSENS_DATA_TESTS test_cli_stream test_cli_mvnx test_xsens_mvnx)
   foreach(name IN LISTS ERGOHAND_CLI_TESTS)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE ergohand_test_main nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_cli>")
     add_dependencies(${name} ergohand_cli)
-    catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS cli)
+    set(properties LABELS cli)
+    if(name IN_LIST ERGOHAND_XSENS_DATA_TESTS)
+      target_link_libraries(${name} PRIVATE ergohand_xsens_data)
+      list(APPEND properties SKIP_RETURN_CODE ${ERGOHAND_SKIP_RETURN_CODE})
+    endif()
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${properties})
   endforeach()
-  # ergohand mvnx is checked against the library's own mapper, on the sample recordings.
+  # ergohand mvnx is checked against the library's own mapper; listen/replay use the adapter.
   target_link_libraries(test_cli_mvnx PRIVATE ergohand_xsens)
-  target_compile_definitions(
-    test_cli_mvnx PRIVATE ERGOHAND_XSENS_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/xsens")
-  # The replay -> listen round trip runs on the sample recordings (skipped when absent).
-  target_compile_definitions(
-    test_cli_stream PRIVATE ERGOHAND_XSENS_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/xsens")
-  # The Xsens adapter's headers (examples/xsens). Real-data tests read ../shared/data/xsens
-  # when it is there and skip with a WARN when it is not.
+  target_link_libraries(test_cli_stream PRIVATE ergohand_xsens)
+  # The Xsens adapter's headers (examples/xsens), on synthetic data and the recordings.
   set(ERGOHAND_XSENS_TESTS test_xsens_mvnx)
   foreach(name IN LISTS ERGOHAND_XSENS_TESTS)
     add_executable(${name} ${name}.cpp)
-    target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_xsens)
-    target_compile_definitions(
-      ${name} PRIVATE ERGOHAND_XSENS_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/xsens")
-    catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS xsens)
+    target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_xsens ergohand_xsens_data)
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS xsens SKIP_RETURN_CODE
+                         ${ERGOHAND_SKIP_RETURN_CODE})
   endforeach()
 endif()

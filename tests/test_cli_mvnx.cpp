@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `ergohand mvnx FILE` (examples/cli/mvnx.hpp) against ../shared/CLI.md. The recordings come
-// from ../shared/data/xsens; without it the data cases are skipped with a warning.
+// from ERGOHAND_XSENS_DATA_DIR; without them the data cases are reported as skipped.
 #include "helpers/cli_runner.hpp"
+#include "helpers/xsens_data.hpp"
 #include "mvnx.hpp"
 
 #include <catch2/catch.hpp>
@@ -21,19 +22,8 @@ using ergohand::test::TempFile;
 using nlohmann::json;
 namespace xsens = ergohand::xsens;
 
-#ifdef ERGOHAND_XSENS_DATA_DIR
-const std::string kDataDir = ERGOHAND_XSENS_DATA_DIR;
-#else
-const std::string kDataDir;
-#endif
-
-/// Path of a recording, or empty with a visible warning when the data folder is absent.
-std::string data_file(const std::string& name) {
-  const std::string path = kDataDir + "/" + name;
-  if (!kDataDir.empty() && std::filesystem::exists(path)) return path;
-  WARN("skipped: " << path << " not found (the real-data tests need ../shared/data/xsens)");
-  return {};
-}
+/// Path of a recording, or empty (and the test case reported as skipped) when it is absent.
+std::string data_file(const std::string& name) { return ergohand::test::xsens_data_file(name); }
 
 std::vector<double> numbers(const json& a) {
   std::vector<double> v;

@@ -4,6 +4,7 @@
 #include "../examples/xsens/protocol_writer.hpp"
 #include "../examples/xsens/udp.hpp"
 #include "helpers/cli_runner.hpp"
+#include "helpers/xsens_data.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -18,10 +19,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#ifndef ERGOHAND_XSENS_DATA_DIR
-#error "ERGOHAND_XSENS_DATA_DIR must name ../shared/data/xsens"
-#endif
 
 namespace {
 
@@ -107,16 +104,6 @@ std::unique_ptr<Background> start_listen(std::uint16_t port, std::vector<std::st
   return listen;
 }
 
-std::string data_file(const char* name) {
-  return (std::filesystem::path(ERGOHAND_XSENS_DATA_DIR) / name).string();
-}
-
-bool have_data() {
-  if (std::filesystem::exists(data_file("test_mocap.mvnx"))) return true;
-  WARN("Xsens sample data not found in " ERGOHAND_XSENS_DATA_DIR ": test skipped");
-  return false;
-}
-
 /// A T-pose (identity origins of a plausible body) and `n` standing poses, as datagrams.
 std::vector<std::vector<std::uint8_t>> synthetic_stream(int n, std::uint8_t character = 0) {
   xsens::Message scale;
@@ -184,10 +171,10 @@ std::vector<std::pair<double, std::vector<double>>> mvnx_reference(const std::st
 
 TEST_CASE("replay -> listen over loopback reproduces ergohand mvnx's q on every frame",
           "[cli][stream]") {
-  if (!have_data()) return;
   for (const char* name : {"test_mocap.mvnx", "Meri-020.mvnx"}) {
     INFO(name);
-    const std::string file = data_file(name);
+    const std::string file = ergohand::test::xsens_data_file(name);
+    if (file.empty()) return;
     const auto reference = mvnx_reference(file);
     const std::uint16_t port = free_port();
     auto listen =
@@ -329,14 +316,16 @@ TEST_CASE("listen and replay: bad options exit 2 naming the field", "[cli][strea
   const Run port = run_cli({"listen", "--port", "0"});
   CHECK(port.err == "error: --port: must be an integer in [1, 65535], got '0'\n");
 
-  // A file that is not MVNX names what is wrong; an unknown host names --host.
+  // A file that is not MVNX names what is wrong.
   TempFile not_xml("this is not XML");
   const Run bad_file = run_cli({"replay", not_xml.path()});
   require_rejected(bad_file, "mvnx");
-  if (have_data())
-    require_rejected(
-        run_cli({"replay", data_file("Meri-020.mvnx"), "--host", "no-such-host.invalid"}),
-        "--host");
+}
+
+TEST_CASE("replay: an unknown host names --host", "[cli][stream][errors][data]") {
+  const std::string file = ergohand::test::xsens_data_file("Meri-020.mvnx");
+  if (file.empty()) return;
+  require_rejected(run_cli({"replay", file, "--host", "no-such-host.invalid"}), "--host");
 }
 
 TEST_CASE("listen: a port in use is a run-time failure naming --port", "[cli][stream][errors]") {

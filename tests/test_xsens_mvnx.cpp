@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The Xsens adapter (examples/xsens): MVNX reader, MVN's joint-angle recipe, body frame,
 // segment vectors and the euler/fit mappings — on synthetic data, and on the two real
-// recordings in ../shared/data/xsens when that folder is present.
+// recordings in ERGOHAND_XSENS_DATA_DIR (skipped when it is absent).
 #include "helpers/approx.hpp"
 #include "helpers/errors.hpp"
+#include "helpers/xsens_data.hpp"
 #include "mvnx.hpp"
 
 #include <catch2/catch.hpp>
@@ -20,24 +21,17 @@ using ergohand::test::IsApprox;
 
 namespace {
 
-#ifdef ERGOHAND_XSENS_DATA_DIR
-const std::string kDataDir = ERGOHAND_XSENS_DATA_DIR;
-#else
-const std::string kDataDir;
-#endif
-
-/// The recording, or nullptr with a visible warning when the data folder is absent.
+/// The recording, or nullptr (and the test case reported as skipped) when it is absent.
 const MvnxFile* recording(const std::string& name) {
   static std::map<std::string, std::unique_ptr<MvnxFile>> cache;
   auto it = cache.find(name);
-  if (it != cache.end()) return it->second.get();
-  const std::string path = kDataDir + "/" + name;
-  std::unique_ptr<MvnxFile> file;
-  if (!kDataDir.empty() && std::ifstream(path).good()) {
-    file = std::make_unique<MvnxFile>(read_mvnx(path));
-  } else {
-    WARN("skipped: " << path << " not found (the real-data tests need ../shared/data/xsens)");
+  if (it != cache.end()) {
+    if (!it->second) (void)ergohand::test::xsens_data_file(name);  // marks this case skipped
+    return it->second.get();
   }
+  const std::string path = ergohand::test::xsens_data_file(name);
+  std::unique_ptr<MvnxFile> file;
+  if (!path.empty()) file = std::make_unique<MvnxFile>(read_mvnx(path));
   return cache.emplace(name, std::move(file)).first->second.get();
 }
 

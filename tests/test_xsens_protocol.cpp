@@ -418,6 +418,115 @@ TEST_CASE("inconsistent, stale and abandoned parts are counted") {
   CHECK(w.rejected()[Reject::Stale] == 0);
 }
 
+namespace {
+
+/// A 23-segment pose sample with counter `sample`, as the encoder writes it: one datagram, or
+/// several of at most `max_size` bytes.
+std::vector<Bytes> encoded_pose(std::uint32_t sample, std::size_t max_size = 1472) {
+  Message m;
+  m.header.type = MessageType::PoseQuaternion;
+  m.header.sample_counter = sample;
+  m.header.time_ms = sample * 4;
+  m.poses.resize(kSegmentCount);
+  for (int id = 1; id <= kSegmentCount; ++id) {
+    SegmentPose& s = m.poses[static_cast<std::size_t>(id - 1)];
+    s.segment_id = id;
+    s.position << 0.1 * id, 0.0, 1.0;
+  }
+  return encode_message(m, max_size);
+}
+
+/// Feeds a 112-sample stream with counters first, first + 1, …, each sample in one datagram
+/// or split (`max_size`); returns how many samples came out.
+int replay_into(Reassembler& r, std::uint32_t first, std::size_t max_size = 1472) {
+  int delivered = 0;
+  for (std::uint32_t k = 0; k < 112; ++k)
+    for (const Bytes& d : encoded_pose(first + k, max_size))
+      if (const Message* m = r.push(d); m != nullptr) {
+        CHECK(m->header.sample_counter == first + k);
+        ++delivered;
+      }
+  return delivered;
+}
+
+}  // namespace
+
+TEST_CASE("a counter far from the stream's restarts its state instead of stalling it") {
+  // docs/xsens.md: a counter more than kCounterWindow samples behind the sample in progress,
+  // or any counter ahead, gives up that sample and starts afresh.
+  const std::size_t split = 400;  // three parts per pose
+  REQUIRE(encoded_pose(0, split).size() == 3);
+  const Bytes stray_part = encoded_pose(0, split).front();  // part 0 of 3, never completed
+  const auto with_counter = [&](std::uint32_t sample) {
+    Bytes d = stray_part;  // the sample counter is header bytes 6..9, big-endian
+    if (d.size() >= kHeaderSize)
+      for (std::size_t i = 0; i < 4; ++i)
+        d[6 + i] = static_cast<std::uint8_t>(sample >> (24 - 8 * i));
+    return d;
+  };
+  const std::size_t size = GENERATE(std::size_t{1472}, std::size_t{400});
+  INFO("datagrams of at most " << size << " bytes");
+  SECTION("a stray part far ahead: 0x7FFFFFF0, or 1000 ahead of a stream at 0..111") {
+    const std::uint32_t stray = GENERATE(0x7FFFFFF0u, 1000u, 0xFFFFFF00u);
+    INFO("stray counter " << stray);
+    Reassembler r;
+    CHECK(r.push(with_counter(stray)) == nullptr);
+    CHECK(r.last_reject() == Reject::None);
+    CHECK(replay_into(r, 0, size) == 112);
+    CHECK(r.rejected()[Reject::Stale] == 0);
+    CHECK(r.rejected()[Reject::Incomplete] == 1);
+    CHECK(r.samples() == 112);
+  }
+  SECTION("a stray part far behind a running stream") {
+    Reassembler r;
+    CHECK(replay_into(r, 5000, size) == 112);
+    CHECK(r.push(with_counter(5000 - 1000)) == nullptr);
+    CHECK(r.last_reject() == Reject::None);
+    CHECK(replay_into(r, 5112, size) == 112);
+    CHECK(r.rejected()[Reject::Stale] == 0);
+    CHECK(r.rejected()[Reject::Incomplete] == 1);
+  }
+  SECTION("the counter wraps around in the middle of a stream") {
+    Reassembler r;
+    CHECK(replay_into(r, 0xFFFFFFC0u, size) == 112);  // 0xFFFFFFC0 … 0x2F
+    CHECK(r.rejected().total() == 0);
+  }
+  SECTION("the stream restarts at 0 while a sample is unfinished") {
+    Reassembler r;
+    CHECK(replay_into(r, 3000, size) == 112);
+    CHECK(r.push(with_counter(3112)) == nullptr);  // the restart cut this sample short
+    CHECK(replay_into(r, 0, size) == 112);
+    CHECK(r.rejected()[Reject::Stale] == 0);
+    CHECK(r.rejected()[Reject::Incomplete] == 1);
+  }
+  SECTION("a late part within the window is still stale") {
+    Reassembler r;
+    CHECK(r.push(with_counter(100)) == nullptr);
+    CHECK(r.push(with_counter(100 - kCounterWindow)) == nullptr);
+    CHECK(r.last_reject() == Reject::Stale);
+    CHECK(r.push(with_counter(100 - kCounterWindow - 1)) == nullptr);  // just outside
+    CHECK(r.last_reject() == Reject::None);
+    CHECK(r.rejected()[Reject::Stale] == 1);
+    CHECK(r.rejected()[Reject::Incomplete] == 1);
+  }
+}
+
+TEST_CASE("a pose without body-segment counts needs every body segment, or is counted") {
+  // MVN before 2019 sends 0 as the body-segment count: the sample cannot be checked against
+  // the header, so all 23 body segments must be there.
+  std::vector<int> ids(23);
+  std::iota(ids.begin(), ids.end(), 1);
+  Reassembler r;
+  CHECK(r.push(pose_datagram(1, 0x80, ids, 0)) != nullptr);
+  ids.pop_back();  // no LeftToe
+  CHECK(r.push(pose_datagram(2, 0x80, ids, 0)) == nullptr);
+  CHECK(r.last_reject() == Reject::WrongCount);
+  CHECK(r.push(pose_datagram(3, 0x80, {1, 2, 3}, 0)) == nullptr);
+  CHECK(r.last_reject() == Reject::WrongCount);
+  CHECK(r.rejected()[Reject::WrongCount] == 2);
+  CHECK(r.samples() == 1);
+}
+
 TEST_CASE("only the chosen character's datagrams are accepted") {
   // xsens.md §1.7: an object streamed as character 1 with one segment must not overwrite the
   // subject's pose.

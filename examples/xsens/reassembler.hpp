@@ -2,7 +2,7 @@
 /// @file
 /// Turns a stream of MVN datagrams into whole samples: filters by character (avatar) ID,
 /// reassembles samples split over several datagrams, in any arrival order, and counts every
-/// rejected datagram by reason (../shared/reference/xsens.md §1.5, §1.7).
+/// rejected datagram by reason (docs/xsens.md, "The network stream in detail").
 #pragma once
 
 #include "protocol.hpp"
@@ -15,15 +15,24 @@
 
 namespace ergohand::xsens {
 
+/// How far (in samples) a datagram's sample counter may lie behind the sample being assembled
+/// and still be taken for a late part of the stream (Reject::Stale). A counter farther away in
+/// either direction is a restart of the stream, a wrap-around or a stray datagram: the sample
+/// in progress is given up (Reject::Incomplete) and the new counter starts afresh, so that one
+/// stray datagram cannot stall the stream. 64 samples are 0.27 s at MVN's 240 Hz.
+inline constexpr std::uint32_t kCounterWindow = 64;
+
 /// Stateful receiver side of the protocol, one per socket.
 ///
 /// Each decoded message type is assembled on its own: MVN numbers the parts of a sample per
 /// type (counters 0x00, 0x01, …, last | 0x80; a sample in one datagram is 0x80). One sample
 /// per type is assembled at a time; a part of a newer sample gives up the unfinished one
-/// (counted as Reject::Incomplete), a part of an older one is Reject::Stale.
+/// (counted as Reject::Incomplete), a part of an older one is Reject::Stale when it lies at
+/// most kCounterWindow samples behind, and restarts the stream's state otherwise.
 ///
 /// A pose sample must hold every segment its header announces (body + props + fingers), each
-/// once; otherwise it is rejected whole (WrongCount, or BadItem for a repeated ID).
+/// once, and all 23 body segments when the header announces none (body count 0); otherwise it
+/// is rejected whole (WrongCount, or BadItem for a repeated ID).
 class Reassembler {
  public:
   /// @param character_id the only character (avatar) whose datagrams are accepted
@@ -110,6 +119,10 @@ class Reassembler {
       if (h.body_segment_count != 0 &&
           done_.poses.size() != static_cast<std::size_t>(detail::max_segment_id(h)))
         return Reject::WrongCount;
+      // Without counts in the header (MVN before 2019), every body segment must be there.
+      if (h.body_segment_count == 0)
+        for (std::size_t id = 1; id <= static_cast<std::size_t>(kSegmentCount); ++id)
+          if (!seen[id]) return Reject::WrongCount;
     }
     const std::size_t items =
         done_.poses.size() + done_.joint_angles.size() + done_.linear.size() + done_.angular.size();
@@ -131,7 +144,10 @@ class Reassembler {
 
     Slot& slot = slots_[slot_of(h.type)];
     if (slot.active && slot.sample != h.sample_counter) {
-      if (!newer(h.sample_counter, slot.sample)) return Reject::Stale;
+      // Older, but within the window: a late part of a sample already given up. Farther
+      // away, in either direction: a restart, a wrap or a stray datagram; start afresh.
+      if (!newer(h.sample_counter, slot.sample) && slot.sample - h.sample_counter <= kCounterWindow)
+        return Reject::Stale;
       counters_.add(Reject::Incomplete);
       reset(slot);
     }
