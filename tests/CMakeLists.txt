@@ -7,7 +7,8 @@ target_link_libraries(ergohand_test_main PUBLIC Catch2::Catch2 ergohand::ergohan
                                                 ergohand_dev_flags)
 target_include_directories(ergohand_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# One executable per public header (STYLE.md); each TEST_CASE becomes a ctest test.
+# One executable per public header (CONTRIBUTING.md, "House style"); each TEST_CASE becomes a
+# ctest test.
 set(ERGOHAND_TESTS
     test_types
     test_anthropometry
@@ -36,7 +37,9 @@ foreach(name IN LISTS ERGOHAND_TESTS)
   target_link_libraries(${name} PRIVATE ergohand_test_main)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS core)
 endforeach()
-# The allocation checks need Eigen's runtime malloc hook in that translation unit only.
+# The allocation checks need Eigen's runtime malloc hook in that executable only. Three
+# translation units (helpers/no_alloc.hpp first in each), so that they compile in parallel.
+target_sources(test_no_alloc PRIVATE test_no_alloc_fit.cpp test_no_alloc_motion.cpp)
 target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
 # ODR: two translation units that both include the umbrella header link into one program.
