@@ -10,6 +10,7 @@ packages=(
   libbenchmark-dev                      # benchmarks
   libpugixml-dev                        # Xsens MVNX reader (examples/xsens)
   clang libclang-rt-14-dev              # libFuzzer harnesses (scripts/fuzz.sh; the runtime)
+  clang-format-14 clang-tidy-14         # style checks (scripts/check-style.sh)
 )
 if [[ -n "${ERGOHAND_EXTRA_PACKAGES:-}" ]]; then
   read -r -a extra <<<"${ERGOHAND_EXTRA_PACKAGES}"

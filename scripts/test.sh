@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Installs the dependencies, then builds and runs the whole test suite twice: a Release build
-# with warnings as errors, and a Debug build under AddressSanitizer + UndefinedBehaviorSanitizer.
+# with warnings as errors, and a Debug build under AddressSanitizer + UndefinedBehaviorSanitizer,
+# after the style checks (scripts/check-style.sh); prints how many tests each suite skipped.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/install-deps.sh"
@@ -14,9 +15,26 @@ run_suite() {
   echo "=== ergohand test suite: $name ==="
   cmake -S "$root" -B "$build" -G Ninja -DERGOHAND_WERROR=ON "$@"
   cmake --build "$build" -j "$jobs"
-  (cd "$build" && ctest --output-on-failure -j "$jobs")
+  local log="$build/ctest.log"
+  (cd "$build" && ctest --output-on-failure -j "$jobs") 2>&1 | tee "$log"
+  report_skipped "$name" "$log"
 }
 
+# Tests that ctest did not run because they asked to be skipped (SKIP_RETURN_CODE, e.g. no
+# Xsens recordings) or are disabled: their number and names, after each suite.
+report_skipped() {
+  local name="$1" log="$2"
+  local skipped
+  skipped="$(grep -E '^[[:space:]]*[0-9]+ - .* \((Skipped|Disabled)\)$' "$log" || true)"
+  if [[ -z "$skipped" ]]; then
+    echo "=== ergohand test suite $name: 0 tests skipped ==="
+  else
+    echo "=== ergohand test suite $name: $(wc -l <<<"$skipped") tests skipped ==="
+    echo "$skipped"
+  fi
+}
+
+bash "$root/scripts/check-style.sh"  # about half a minute: before the builds
 run_suite release -DCMAKE_BUILD_TYPE=Release -DERGOHAND_BUILD_BENCHMARKS=ON
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite sanitize -DCMAKE_BUILD_TYPE=Debug -DERGOHAND_SANITIZE=address,undefined \
