@@ -12,6 +12,7 @@
 
 using namespace ergohand;
 using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
 using ergohand::test::error_of;
 using ergohand::test::IsApprox;
 
@@ -35,7 +36,7 @@ Anthropometryd measured_right_arm() {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("from_stature uses the Drillis & Contini ratios of DESIGN 3.3",
+TEMPLATE_TEST_CASE("from_stature uses the Drillis & Contini ratios of docs/model.md §7",
                    "[anthropometry]", float, double) {
   using S = TestType;
   for (double H : {1.58, 1.70, 1.83, 2.0}) {
@@ -149,9 +150,9 @@ TEST_CASE("validate(Anthropometry) names the field and the reason", "[anthropome
       Vector3d Anthropometryd::*member;
       const char* field;
     };
-    for (const Case c : {Case{&Anthropometryd::shoulder_from_l5, "subject.shoulder_from_l5"},
-                         Case{&Anthropometryd::elbow_from_shoulder, "subject.elbow_from_shoulder"},
-                         Case{&Anthropometryd::wrist_from_elbow, "subject.wrist_from_elbow"}})
+    for (const Case c : {Case{&Anthropometryd::shoulder_from_l5, "shoulder_from_l5"},
+                         Case{&Anthropometryd::elbow_from_shoulder, "elbow_from_shoulder"},
+                         Case{&Anthropometryd::wrist_from_elbow, "wrist_from_elbow"}})
       for (int k = 0; k < 3; ++k)
         for (double bad : {nan, inf, -inf}) {
           Anthropometryd a = good;
@@ -166,35 +167,35 @@ TEST_CASE("validate(Anthropometry) names the field and the reason", "[anthropome
     Anthropometryd a = good;
     a.elbow_from_shoulder.setZero();
     Validation v = validate(a, Side::Right);
-    CHECK(v.field == "subject.elbow_from_shoulder");
+    CHECK(v.field == "elbow_from_shoulder");
     CHECK(v.reason == "length must be positive");
     a = good;
     a.wrist_from_elbow.setZero();
     v = validate(a, Side::Right);
-    CHECK(v.field == "subject.wrist_from_elbow");
+    CHECK(v.field == "wrist_from_elbow");
     CHECK(v.reason == "length must be positive");
     a = good;
     a.shoulder_from_l5.setZero();
     v = validate(a, Side::Right);
-    CHECK(v.field == "subject.shoulder_from_l5");
+    CHECK(v.field == "shoulder_from_l5");
     CHECK(v.reason == "length must be positive");
     // A default-constructed Anthropometry is invalid (all zero), first field first.
-    CHECK(validate(Anthropometryd{}, Side::Right).field == "subject.shoulder_from_l5");
+    CHECK(validate(Anthropometryd{}, Side::Right).field == "shoulder_from_l5");
   }
   SECTION("shoulder on the wrong side for the arm") {
     Validation v = validate(good, Side::Left);
-    CHECK(v.field == "subject.shoulder_from_l5");
+    CHECK(v.field == "shoulder_from_l5");
     CHECK_THAT(v.reason, Contains("wrong side for a left arm"));
     CHECK_THAT(v.reason, Contains("y = -0.198 m"));
     v = validate(good.mirrored(), Side::Right);
-    CHECK(v.field == "subject.shoulder_from_l5");
+    CHECK(v.field == "shoulder_from_l5");
     CHECK_THAT(v.reason, Contains("wrong side for a right arm"));
     CHECK_THAT(v.reason, Contains("right: y < 0, left: y > 0"));
     // A shoulder exactly on the midline belongs to neither side.
     Anthropometryd mid = good;
     mid.shoulder_from_l5.y() = 0.0;
-    CHECK(validate(mid, Side::Right).field == "subject.shoulder_from_l5");
-    CHECK(validate(mid, Side::Left).field == "subject.shoulder_from_l5");
+    CHECK(validate(mid, Side::Right).field == "shoulder_from_l5");
+    CHECK(validate(mid, Side::Left).field == "shoulder_from_l5");
   }
   SECTION("hand length") {
     for (double bad : {-0.01, nan, inf}) {
@@ -202,61 +203,92 @@ TEST_CASE("validate(Anthropometry) names the field and the reason", "[anthropome
       a.hand_length = bad;
       CAPTURE(bad);
       const Validation v = validate(a, Side::Right);
-      CHECK(v.field == "subject.hand_length");
+      CHECK(v.field == "hand_length");
       CHECK(v.reason == "must be finite and non-negative");
     }
     Anthropometryd a = good;
     a.hand_length = 0.0;  // informative only: zero is allowed
     CHECK(validate(a, Side::Right).ok());
   }
-  SECTION("carrying angle must lie in (-45, 45) deg") {
-    for (double deg : {45.0, -45.0, 60.0, -90.0}) {
+  SECTION("carrying angle must lie in [-30, 30] deg, reported in rad") {
+    for (double deg : {30.5, -30.5, 45.0, 60.0, -90.0}) {
       Anthropometryd a = good;
       a.carrying_angle = deg_to_rad(deg);
       CAPTURE(deg);
       const Validation v = validate(a, Side::Right);
-      CHECK(v.field == "subject.carrying_angle_deg");
-      CHECK_THAT(v.reason, Contains("deg is outside (-45, 45) deg"));
+      CHECK(v.field == "carrying_angle");
+      CHECK_THAT(v.reason, Contains("rad is outside the plausible range [-0.523599, 0.523599] rad "
+                                    "(|carrying_angle| <= 30 deg)"));
     }
     Anthropometryd a = good;
     a.carrying_angle = nan;
-    CHECK(validate(a, Side::Right).field == "subject.carrying_angle_deg");
-    a.carrying_angle = deg_to_rad(44.9);
+    CHECK(validate(a, Side::Right).field == "carrying_angle");
+    a.carrying_angle = deg_to_rad(30.0);
     CHECK(validate(a, Side::Right).ok());
-    a.carrying_angle = deg_to_rad(-44.9);
+    a.carrying_angle = deg_to_rad(-30.0);
     CHECK(validate(a, Side::Right).ok());
     a.carrying_angle = deg_to_rad(60.0);
-    CHECK_THAT(validate(a, Side::Right).reason, Contains("60 deg"));
+    CHECK_THAT(validate(a, Side::Right).reason, StartsWith("1.0472 rad is outside"));
+  }
+  SECTION("segment vectors longer than 1 m are not a person (a 1000 km arm)") {
+    struct Case {
+      Vector3d Anthropometryd::*member;
+      const char* field;
+    };
+    for (const Case c : {Case{&Anthropometryd::shoulder_from_l5, "shoulder_from_l5"},
+                         Case{&Anthropometryd::elbow_from_shoulder, "elbow_from_shoulder"},
+                         Case{&Anthropometryd::wrist_from_elbow, "wrist_from_elbow"}}) {
+      Anthropometryd a = good;
+      (a.*c.member) *= 1e6 / (a.*c.member).norm();
+      CAPTURE(c.field);
+      const Validation v = validate(a, Side::Right);
+      CHECK(v.field == c.field);
+      CHECK(v.reason == "length 1e+06 m exceeds the plausible 1 m");
+      (a.*c.member) *= 1.0 / 1e6;  // exactly 1 m is still plausible
+      CHECK(validate(a, Side::Right).ok());
+    }
+    Anthropometryd a = good;
+    a.elbow_from_shoulder = {0.0, 0.0, -1e200};
+    CHECK(validate(a, Side::Right).reason == "length 1e+200 m exceeds the plausible 1 m");
+  }
+  SECTION("hand length above 0.5 m") {
+    Anthropometryd a = good;
+    a.hand_length = 0.7;
+    const Validation v = validate(a, Side::Right);
+    CHECK(v.field == "hand_length");
+    CHECK(v.reason == "0.7 m is outside the plausible range [0, 0.5] m");
+    a.hand_length = 0.5;
+    CHECK(validate(a, Side::Right).ok());
   }
 }
 
 TEST_CASE("from_stature rejects implausible statures and carrying angles",
           "[anthropometry][error]") {
-  for (double H : {0.0, -1.7, 0.5, 2.8, 3.5, std::numeric_limits<double>::quiet_NaN(),
+  for (double H : {0.0, -1.7, 0.49, 2.51, 2.8, 3.5, std::numeric_limits<double>::quiet_NaN(),
                    std::numeric_limits<double>::infinity()}) {
     CAPTURE(H);
     const auto e = error_of([&] { (void)from_stature(H); });
     REQUIRE(e);
-    CHECK(e->field() == "subject.stature_m");
-    CHECK_THAT(e->reason(), Contains("m is outside the plausible range (0.5, 2.8) m"));
+    CHECK(e->field() == "stature");
+    CHECK_THAT(e->reason(), Contains("m is outside the plausible range [0.5, 2.5] m"));
   }
-  CHECK_THROWS_WITH(from_stature(3.5), Contains("subject.stature_m: 3.5 m is outside"));
-  CHECK_THROWS_WITH(from_stature(0.3f, Side::Left), Contains("subject.stature_m"));
-  CHECK_NOTHROW(from_stature(0.51));
-  CHECK_NOTHROW(from_stature(2.79, Side::Left));
+  CHECK_THROWS_WITH(from_stature(3.5), Contains("stature: 3.5 m is outside"));
+  CHECK_THROWS_WITH(from_stature(0.3f, Side::Left), Contains("stature"));
+  CHECK_NOTHROW(from_stature(0.5));
+  CHECK_NOTHROW(from_stature(2.5, Side::Left));
 
   const auto e = error_of([] { (void)from_stature(1.83, Side::Right, deg_to_rad(45.0)); });
   REQUIRE(e);
-  CHECK(e->field() == "subject.carrying_angle_deg");
-  CHECK_THAT(e->reason(), Contains("45 deg is outside (-45, 45) deg"));
+  CHECK(e->field() == "carrying_angle");
+  CHECK_THAT(e->reason(), Contains("0.785398 rad is outside the plausible range"));
   CHECK_THROWS_WITH(from_stature(1.83, Side::Left, deg_to_rad(50.0)),
-                    Contains("subject.carrying_angle_deg: 50 deg is outside (-45, 45) deg"));
+                    Contains("carrying_angle: 0.872665 rad is outside"));
   CHECK_NOTHROW(from_stature(1.83, Side::Left, deg_to_rad(26.0)));
 }
 
 TEST_CASE("validate accepts random plausible arms of either side", "[anthropometry]") {
   std::mt19937 rng(20240611);
-  std::uniform_real_distribution<double> u(-0.05, 0.05), len(0.2, 0.4), g(-0.7, 0.7);
+  std::uniform_real_distribution<double> u(-0.05, 0.05), len(0.2, 0.4), g(-0.52, 0.52);
   for (int k = 0; k < 200; ++k) {
     Anthropometryd a;
     a.shoulder_from_l5 = {u(rng), -len(rng) / 2, len(rng) + 0.2};

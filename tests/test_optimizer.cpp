@@ -3,6 +3,7 @@
 // joints within ±ζ and are as good as a multi-start reference; infeasible and invalid
 // problems are reported as such; budgets are honoured; warm starts work.
 #include <ergohand/optimizer.hpp>
+#include "../examples/quickstart/paper_scenario.hpp"
 #include "helpers/random_problems.hpp"
 
 #include <catch2/catch.hpp>
@@ -308,13 +309,13 @@ TEST_CASE("infeasible tasks return Infeasible with the least-violating posture",
   SECTION("d_safe longer than the arm") {
     p.task.region = box_region<double>({-3.0, -3.0, -3.0}, {3.0, 3.0, 3.0});
     p.task.equality.reset();
-    p.task.d_safe = 2.5;
+    p.task.d_safe = 2.0;  // the largest plausible d_safe
     const Solution s = opt.solve(p);
     check_least_violating(p, s);
     const auto& a = p.arm.anthropometry;
     const double reach = a.shoulder_from_l5.norm() + a.elbow_from_shoulder.norm() +
                          a.wrist_from_elbow.norm() + p.task.object_in_hand.norm();
-    CHECK(s.max_violation >= 2.5 - reach - 1e-9);
+    CHECK(s.max_violation >= 2.0 - reach - 1e-9);
   }
 }
 
@@ -342,7 +343,10 @@ TEST_CASE("invalid problems give InvalidInput naming the field", "[optimizer][va
   expect(p, "range_of_motion[2]: joint 3 (shoulder_flexion): lower bound");
   p = good;
   p.arm.anthropometry.wrist_from_elbow.setZero();
-  expect(p, "subject.wrist_from_elbow: length must be positive");
+  expect(p, "wrist_from_elbow: length must be positive");
+  p = good;
+  p.terms.alpha = 1e300;
+  expect(p, "alpha: 1e+300 is outside the plausible range (0, 1000]");
   p = good;
   p.task.region = TaskRegiond{};
   expect(p, "task.region: the region is empty");
@@ -356,6 +360,88 @@ TEST_CASE("invalid problems give InvalidInput naming the field", "[optimizer][va
   CHECK(s.validation.reason == "must be finite");
   // The optimiser is still usable afterwards.
   CHECK(opt.solve(good).ok());
+}
+
+TEST_CASE("validate(SolverOptions) names every bad field; solve() refuses them",
+          "[optimizer][validation]") {
+  REQUIRE(validate(SolverOptions{}).ok());
+  REQUIRE(validate(SolverOptions::thorough()).ok());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    const char* field;
+    const char* reason;
+    void (*spoil)(SolverOptions&, double);
+    std::vector<double> bad;
+  };
+  const std::vector<Case> cases{
+      {"options.feasibility_tolerance", "must be finite and positive",
+       [](SolverOptions& o, double v) { o.feasibility_tolerance = v; }, {0.0, -1e-6, nan, inf}},
+      {"options.constraint_tolerance", "must be finite and positive",
+       [](SolverOptions& o, double v) { o.constraint_tolerance = v; }, {0.0, -1.0, nan, inf}},
+      {"options.xtol_rel", "must be finite and non-negative",
+       [](SolverOptions& o, double v) { o.xtol_rel = v; }, {-1e-9, nan, inf}},
+      {"options.ftol_abs", "must be finite and non-negative",
+       [](SolverOptions& o, double v) { o.ftol_abs = v; }, {-1.0, nan, -inf}},
+      {"options.max_evaluations", "must be at least 1",
+       [](SolverOptions& o, double v) { o.max_evaluations = static_cast<int>(v); }, {0, -5}},
+      {"options.max_evaluations_per_attempt", "must be at least 1",
+       [](SolverOptions& o, double v) { o.max_evaluations_per_attempt = static_cast<int>(v); },
+       {0, -1}},
+      {"options.max_evaluations_per_restart", "must be at least 1",
+       [](SolverOptions& o, double v) { o.max_evaluations_per_restart = static_cast<int>(v); },
+       {0}},
+      {"options.max_time_s", "must be finite and in (0, 1e6] s",
+       [](SolverOptions& o, double v) { o.max_time_s = v; }, {0.0, -0.05, nan, inf, 2e6}},
+      {"options.cold_starts", "must be at least 1",
+       [](SolverOptions& o, double v) { o.cold_starts = static_cast<int>(v); }, {0, -3}},
+      {"options.restarts", "must be non-negative",
+       [](SolverOptions& o, double v) { o.restarts = static_cast<int>(v); }, {-1}},
+  };
+  const HandoverProblemd p = reachable_problem();
+  HandoverOptimizer opt(patient());
+  for (const Case& c : cases)
+    for (double bad : c.bad) {
+      SolverOptions o = patient();
+      c.spoil(o, bad);
+      CAPTURE(c.field, bad);
+      const Validation v = validate(o);
+      CHECK(v.field == c.field);
+      CHECK(v.reason == c.reason);
+      opt.set_options(o);
+      const Solution s = opt.solve(p);
+      CHECK(s.status == Status::InvalidInput);
+      CHECK(s.validation.field == c.field);
+      CHECK(s.evaluations == 0);
+    }
+  // Edge values that are valid.
+  SolverOptions edge = patient();
+  edge.xtol_rel = 0.0;
+  edge.ftol_abs = 0.0;
+  edge.restarts = 0;
+  edge.max_time_s = SolverOptions::kMaxTimeS;
+  CHECK(validate(edge).ok());
+  opt.set_options(patient());
+  CHECK(opt.solve(p).ok());
+}
+
+TEST_CASE("alpha at its plausible maximum keeps the paper problems optimal; 1e300 is refused",
+          "[optimizer][validation]") {
+  HandoverOptimizer opt(patient());
+  for (const double stature : paper::kStatures)
+    for (const double y_task : paper::kYTasks) {
+      HandoverProblemd p = paper::problem(stature, y_task);
+      CAPTURE(stature, y_task);
+      REQUIRE(opt.solve(p).ok());
+      p.terms.alpha = ProblemLimits::kMaxAlpha;
+      const Solution s = opt.solve(p);
+      CHECK(s.ok());
+      CHECK(independent_violation(p, s.q) <= 1e-6);
+      p.terms.alpha = 1e300;
+      const Solution refused = opt.solve(p);
+      CHECK(refused.status == Status::InvalidInput);
+      CHECK(refused.validation.field == "alpha");
+    }
 }
 
 TEST_CASE("evaluation and time budgets are honoured", "[optimizer][budget]") {

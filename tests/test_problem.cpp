@@ -188,19 +188,34 @@ TEST_CASE("problem validation names the offending field", "[problem][validation]
   expect(p, "range_of_motion[1]", "must be finite");
   p = good;
   p.arm.anthropometry.elbow_from_shoulder.setZero();
-  expect(p, "subject.elbow_from_shoulder", "length must be positive");
+  expect(p, "elbow_from_shoulder", "length must be positive");
+  p = good;
+  p.arm.anthropometry.elbow_from_shoulder = {0.0, 0.0, -1e6};  // a 1000 km arm
+  expect(p, "elbow_from_shoulder", "length 1e+06 m exceeds the plausible 1 m");
   p = good;
   p.terms.alpha = 0.0;
   expect(p, "alpha", "positive");
   p = good;
+  p.terms.alpha = 1e300;
+  expect(p, "alpha", "1e+300 is outside the plausible range (0, 1000]");
+  p = good;
+  p.terms.alpha = 1e3;  // the largest plausible weight
+  CHECK(validate(p).ok());
+  p = good;
   p.zeta = -0.1;
   expect(p, "zeta", "non-negative");
+  p = good;
+  p.zeta = 4.0;
+  expect(p, "zeta", "4 rad is outside the plausible range [0, pi] rad");
   p = good;
   p.task.region = TaskRegiond{};
   expect(p, "task.region", "empty");
   p = good;
   p.task.d_safe = -1.0;
   expect(p, "task.d_safe", "non-negative");
+  p = good;
+  p.task.d_elbow = 1e9;
+  expect(p, "task.d_elbow", "1e+09 m is outside the plausible range [0, 2] m");
   p = good;
   p.task.object_in_hand(1) = nan;
   expect(p, "task.object_in_hand", "finite");

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Tests of range_of_motion.hpp: the two named tables (DESIGN 3.4), validation messages and
-// the impaired bounds (DESIGN 4).
+// Tests of range_of_motion.hpp: the two named tables (docs/model.md §8), validation messages and
+// the impaired bounds (docs/model.md §9).
 #include <ergohand/range_of_motion.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/errors.hpp"
@@ -42,7 +42,7 @@ JointVector<S> random_vector(std::mt19937& rng, double lo, double hi) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("NASA-STD-3000 table in degrees (DESIGN 3.4)", "[range_of_motion]", float,
+TEMPLATE_TEST_CASE("NASA-STD-3000 table in degrees (docs/model.md §8)", "[range_of_motion]", float,
                    double) {
   using S = TestType;
   const RangeOfMotion<S> r = rom_nasa_std_3000<S>();
@@ -60,7 +60,7 @@ TEMPLATE_TEST_CASE("NASA-STD-3000 table in degrees (DESIGN 3.4)", "[range_of_mot
   CHECK(r.lower(index(Joint::ElbowFlexion)) == S(0));
 }
 
-TEMPLATE_TEST_CASE("AAOS table in degrees (DESIGN 3.4)", "[range_of_motion]", float, double) {
+TEMPLATE_TEST_CASE("AAOS table in degrees (docs/model.md §8)", "[range_of_motion]", float, double) {
   using S = TestType;
   const RangeOfMotion<S> r = rom_aaos<S>();
   // q2 adduction limited by the trunk to −30°; q4 [−external 90, internal 70];
@@ -207,7 +207,7 @@ TEMPLATE_TEST_CASE("impaired_bounds: W = 1 is exactly q_m +- zeta", "[range_of_m
   }
 }
 
-TEMPLATE_TEST_CASE("impaired_bounds: intermediate W interpolates per DESIGN 4",
+TEMPLATE_TEST_CASE("impaired_bounds: intermediate W interpolates per docs/model.md §9",
                    "[range_of_motion][impaired]", float, double) {
   using S = TestType;
   const RangeOfMotion<S> table = rom_aaos<S>();

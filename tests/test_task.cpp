@@ -311,4 +311,36 @@ TEMPLATE_TEST_CASE("validate(Task) names the offending field", "[task][error]", 
     t.equality.reset();  // no equality: nothing to check
     CHECK(validate(t).ok());
   }
+  SECTION("implausible sizes: distances over 2 m, faces or the equality over 10 m from B") {
+    Task<S> t = good;
+    t.d_safe = S(2.5);
+    Validation v = validate(t);
+    CHECK(v.field == "task.d_safe");
+    CHECK(v.reason == "2.5 m is outside the plausible range [0, 2] m");
+    t.d_safe = S(2);  // inclusive
+    CHECK(validate(t).ok());
+    t = good;
+    t.d_elbow = S(1e9);
+    v = validate(t);
+    CHECK(v.field == "task.d_elbow");
+    CHECK(v.reason == "1e+09 m is outside the plausible range [0, 2] m");
+    t = good;
+    t.equality->value = S(-20);
+    v = validate(t);
+    CHECK(v.field == "task.equality.value");
+    CHECK(v.reason == "-20 m is outside the plausible range [-10, 10] m");
+    t = good;
+    t.object_in_hand = Vector3<S>(S(0), S(0), S(-1.5));
+    v = validate(t);
+    CHECK(v.field == "task.object_in_hand");
+    CHECK(v.reason == "length 1.5 m is outside the plausible range [0, 1] m");
+    t = good;
+    t.region.add_halfspace(Vector3<S>(S(0), S(0), S(2)), S(40));  // z ≤ 20 m: face 6
+    v = validate(t);
+    CHECK(v.field == "task.region.halfspaces[6]");
+    CHECK(v.reason == "offset 20 m is outside the plausible range [-10, 10] m");
+    t = good;
+    t.region.add_halfspace(Vector3<S>(S(1), S(0), S(0)), S(1e30));
+    CHECK(validate(t).field == "task.region.halfspaces[6]");
+  }
 }

@@ -15,7 +15,7 @@ using namespace ergohand;
 using Catch::Matchers::Contains;
 using ergohand::test::IsApprox;
 
-TEST_CASE("joint_name names every joint in DESIGN order and 'unknown' out of range", "[types]") {
+TEST_CASE("joint_name names every joint in docs/model.md §2 order and 'unknown' out of range", "[types]") {
   const char* expected[kNumJoints] = {
       "trunk_flexion", "shoulder_abduction", "shoulder_flexion", "shoulder_internal_rotation",
       "elbow_flexion", "forearm_pronation",  "wrist_flexion",    "wrist_deviation"};
@@ -29,7 +29,7 @@ TEST_CASE("joint_name names every joint in DESIGN order and 'unknown' out of ran
   CHECK(std::string(joint_name(-1)) == "unknown");
   CHECK(std::string(joint_name(kNumJoints)) == "unknown");
   CHECK(std::string(joint_name(1000)) == "unknown");
-  // The enum is the joint order of DESIGN §3.1.
+  // The enum is the joint order of docs/model.md §2.
   CHECK(index(Joint::TrunkFlexion) == 0);
   CHECK(index(Joint::ShoulderAbduction) == 1);
   CHECK(index(Joint::ShoulderFlexion) == 2);

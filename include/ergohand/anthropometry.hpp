@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// Body dimensions of one person's trunk and arm: segment vectors in B (N-pose) and the elbow
-/// carrying angle, from measurements or from stature (DESIGN.md §3.2–§3.3).
+/// carrying angle, from measurements or from stature (docs/model.md §3 and §7).
 #pragma once
 
 #include <ergohand/types.hpp>
@@ -54,13 +54,32 @@ struct StatureRatios {
   static constexpr double kL5ToShoulderHeight = 0.26;  ///< estimate, see docs/model.md
 };
 
-/// Checks finiteness, positive segment lengths, the side of the shoulder and |γ| < 45°.
+/// Plausibility ranges of a human body (docs/model.md §7): inputs outside them are refused,
+/// because they are unit or sign errors, not people. Bounds are inclusive.
+struct AnthropometryLimits {
+  static constexpr double kMinStature = 0.5;  ///< [m]
+  static constexpr double kMaxStature = 2.5;  ///< [m]
+  /// [m] longest segment vector; from_stature(kMaxStature) gives at most 0.73 m
+  static constexpr double kMaxSegmentLength = 1.0;
+  static constexpr double kMaxHandLength = 0.5;        ///< [m]
+  static constexpr double kMaxCarryingAngleDeg = 30.0;  ///< [deg] largest |γ|
+};
+
+/// Checks finiteness, segment lengths in (0, 1] m, the side of the shoulder, a hand length
+/// in [0, 0.5] m and |γ| ≤ 30° (AnthropometryLimits). Fields are the member names.
 /// @param side which arm the vectors describe (the sign of shoulder_from_l5.y must match)
 template <typename Scalar>
 [[nodiscard]] Validation validate(const Anthropometry<Scalar>& a, Side side) {
+  using L = AnthropometryLimits;
   const auto vec = [](const char* name, const Vector3<Scalar>& v) -> Validation {
-    if (!all_finite(v)) return {std::string("subject.") + name, "must be finite"};
-    if (!(v.norm() > Scalar(0))) return {std::string("subject.") + name, "length must be positive"};
+    if (!all_finite(v)) return {name, "must be finite"};
+    const Scalar n = v.stableNorm();  // no overflow for the 1e200 m arm
+    if (!(n > Scalar(0))) return {name, "length must be positive"};
+    if (n > Scalar(L::kMaxSegmentLength)) {
+      std::ostringstream os;
+      os << "length " << n << " m exceeds the plausible " << L::kMaxSegmentLength << " m";
+      return {name, os.str()};
+    }
     return {};
   };
   for (const auto& check : {vec("shoulder_from_l5", a.shoulder_from_l5),
@@ -72,33 +91,43 @@ template <typename Scalar>
     std::ostringstream os;
     os << "y = " << y << " m puts the shoulder on the wrong side for a " << to_string(side)
        << " arm (right: y < 0, left: y > 0; B's y points to the person's left)";
-    return {"subject.shoulder_from_l5", os.str()};
+    return {"shoulder_from_l5", os.str()};
   }
   using std::isfinite;
   if (!isfinite(a.hand_length) || a.hand_length < Scalar(0))
-    return {"subject.hand_length", "must be finite and non-negative"};
-  using std::abs;
-  if (!isfinite(a.carrying_angle) || !(abs(a.carrying_angle) < deg_to_rad(Scalar(45)))) {
+    return {"hand_length", "must be finite and non-negative"};
+  if (a.hand_length > Scalar(L::kMaxHandLength)) {
     std::ostringstream os;
-    os << rad_to_deg(a.carrying_angle) << " deg is outside (-45, 45) deg";
-    return {"subject.carrying_angle_deg", os.str()};
+    os << a.hand_length << " m is outside the plausible range [0, " << L::kMaxHandLength << "] m";
+    return {"hand_length", os.str()};
+  }
+  using std::abs;
+  const Scalar max_gamma = deg_to_rad(Scalar(L::kMaxCarryingAngleDeg));
+  if (!isfinite(a.carrying_angle) || !(abs(a.carrying_angle) <= max_gamma)) {
+    std::ostringstream os;
+    os << a.carrying_angle << " rad is outside the plausible range [" << -max_gamma << ", "
+       << max_gamma << "] rad (|carrying_angle| <= " << L::kMaxCarryingAngleDeg << " deg)";
+    return {"carrying_angle", os.str()};
   }
   return {};
 }
 
 /// Segment vectors from stature alone, with the ratios of StatureRatios.
-/// @param stature [m] standing height, in (0.5, 2.8)
+/// @param stature [m] standing height, in [0.5, 2.5] (AnthropometryLimits)
 /// @param side arm to describe
-/// @param carrying_angle γ [rad]
-/// @throws Error for a non-finite or implausible stature
+/// @param carrying_angle γ [rad], |γ| ≤ 30°
+/// @throws Error("stature", …) for a non-finite or implausible stature; Error from validate()
 template <typename Scalar = double>
 [[nodiscard]] Anthropometry<Scalar> from_stature(Scalar stature, Side side = Side::Right,
                                                  Scalar carrying_angle = Scalar(0)) {
+  using L = AnthropometryLimits;
   using std::isfinite;
-  if (!isfinite(stature) || !(stature > Scalar(0.5) && stature < Scalar(2.8))) {
+  if (!isfinite(stature) ||
+      !(stature >= Scalar(L::kMinStature) && stature <= Scalar(L::kMaxStature))) {
     std::ostringstream os;
-    os << stature << " m is outside the plausible range (0.5, 2.8) m";
-    throw Error("subject.stature_m", os.str());
+    os << stature << " m is outside the plausible range [" << L::kMinStature << ", "
+       << L::kMaxStature << "] m";
+    throw Error("stature", os.str());
   }
   using R = StatureRatios;
   Anthropometry<Scalar> a;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// The compensation cost Ψ and the posture objective f, with analytic gradients
-/// (DESIGN.md §4; docs/optimisation.md Eq. 1–2).
+/// (docs/optimisation.md §1, Eq. 1–3).
 #pragma once
 
 #include <ergohand/impairment.hpp>
@@ -35,7 +35,7 @@ template <typename Scalar>
 struct ObjectiveTerms {
   JointVector<Scalar> q_measured{JointVector<Scalar>::Zero()};  ///< q_m [rad]
   JointVector<Scalar> q_nominal{nominal_posture<Scalar>()};     ///< q_n [rad]
-  Scalar alpha{Scalar(0.1)};  ///< weight of the compensation term, > 0 (paper: 0.1)
+  Scalar alpha{Scalar(0.1)};  ///< weight of the compensation term, in (0, 1e3] (paper: 0.1)
 };
 
 /// Posture objective `f(q) = ‖W(q − q_m)‖² + α‖(I − W)(q − q_n)‖²` (Eq. 2): impaired joints

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// The impairment matrix W: diagonal, one weight in [0, 1] per joint, 1 = blocked, 0 = healthy
-/// (DESIGN.md §4).
+/// (docs/model.md §9).
 #pragma once
 
 #include <ergohand/types.hpp>

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
-/// The handover posture problem (DESIGN.md §4–§5) and its evaluation: objective, every
+/// The handover posture problem (docs/optimisation.md §1) and its evaluation: objective, every
 /// constraint and every gradient from one forward-kinematics pass. Eigen only; the solver
 /// adapter lives in optimizer.hpp.
 #pragma once
 
 #include <ergohand/arm_model.hpp>
 #include <ergohand/costs.hpp>
+#include <ergohand/detail/assert.hpp>
 #include <ergohand/impairment.hpp>
 #include <ergohand/range_of_motion.hpp>
 #include <ergohand/task.hpp>
@@ -30,7 +31,17 @@ struct HandoverProblem {
 
 using HandoverProblemd = HandoverProblem<double>;
 
-/// Checks every part of a problem; the first problem found names its field.
+/// Plausibility ranges of the objective's weight and the impaired joints' tolerance
+/// (docs/optimisation.md §1). Bounds are inclusive.
+struct ProblemLimits {
+  /// Largest α: the solver scales y = s ⊙ q with s ∝ √α, and up to 1e3 every paper problem
+  /// keeps its optimum (tests/test_optimizer.cpp); 1e300 overflows the objective.
+  static constexpr double kMaxAlpha = 1e3;
+  static constexpr double kMaxZeta = kPi<double>;  ///< [rad] largest ζ: a half turn
+};
+
+/// Checks every part of a problem (anthropometry, impairment, range of motion, postures,
+/// α ∈ (0, 1e3], ζ ∈ [0, π] rad, task); the first problem found names its field.
 template <typename Scalar>
 [[nodiscard]] Validation validate(const HandoverProblem<Scalar>& p) {
   if (auto v = validate(p.arm.anthropometry, p.arm.side); !v) return v;
@@ -47,9 +58,20 @@ template <typename Scalar>
     if (!isfinite(p.terms.q_nominal(i))) return not_finite("q_nominal", i);
   }
   using std::isfinite;
+  using L = ProblemLimits;
   if (!isfinite(p.terms.alpha) || !(p.terms.alpha > Scalar(0)))
     return {"alpha", "must be finite and positive"};
+  if (p.terms.alpha > Scalar(L::kMaxAlpha)) {
+    std::ostringstream os;
+    os << p.terms.alpha << " is outside the plausible range (0, " << L::kMaxAlpha << "]";
+    return {"alpha", os.str()};
+  }
   if (!isfinite(p.zeta) || p.zeta < Scalar(0)) return {"zeta", "must be finite and non-negative"};
+  if (p.zeta > Scalar(L::kMaxZeta)) {
+    std::ostringstream os;
+    os << p.zeta << " rad is outside the plausible range [0, pi] rad";
+    return {"zeta", os.str()};
+  }
   return validate(p.task);
 }
 
@@ -121,18 +143,22 @@ class ProblemEvaluator {
     valid_ = false;
   }
 
-  [[nodiscard]] const HandoverProblem<Scalar>& problem() const noexcept { return *problem_; }
+  /// @pre reset() was called (ERGOHAND_ASSERT), as for every member below
+  [[nodiscard]] const HandoverProblem<Scalar>& problem() const noexcept {
+    ERGOHAND_ASSERT(problem_ != nullptr, "ProblemEvaluator used before reset()");
+    return *problem_;
+  }
   /// Impaired bounds (Eq. 4–5).
   [[nodiscard]] const RangeOfMotion<Scalar>& bounds() const noexcept { return bounds_; }
-  [[nodiscard]] int num_inequalities() const noexcept { return problem_->task.region.size() + 2; }
-  [[nodiscard]] bool has_equality() const noexcept { return problem_->task.equality.has_value(); }
+  [[nodiscard]] int num_inequalities() const noexcept { return problem().task.region.size() + 2; }
+  [[nodiscard]] bool has_equality() const noexcept { return problem().task.equality.has_value(); }
 
   /// Evaluates everything at q, unless q is the posture of the previous call.
   void evaluate(const JointVector<Scalar>& q) noexcept {
+    const HandoverProblem<Scalar>& p = problem();
     if (valid_ && q == q_) return;
     q_ = q;
     valid_ = true;
-    const HandoverProblem<Scalar>& p = *problem_;
     objective_ = objective(p.impairment, p.terms, q, &objective_grad_);
     forward_kinematics(p.arm, q, frames_);
     object_ = segment_point(frames_, Segment::Hand, p.task.object_in_hand);
@@ -176,7 +202,7 @@ class ProblemEvaluator {
   /// Every constraint at q in natural units, with the largest violation.
   void summarize(const JointVector<Scalar>& q, ConstraintSummary<Scalar>& out) noexcept {
     evaluate(q);
-    const HandoverProblem<Scalar>& p = *problem_;
+    const HandoverProblem<Scalar>& p = problem();
     out.count = 0;
     out.max_violation = Scalar(0);
     const auto add = [&out](ConstraintKind kind, int index, Scalar value, Scalar limit,

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
-/// The handover task (DESIGN.md §5): where the robot may present the object (a convex
+/// The handover task (docs/optimisation.md §1): where the robot may present the object (a convex
 /// polytope), an optional equality on one object coordinate, and the safety distances.
 #pragma once
 
+#include <ergohand/detail/assert.hpp>
 #include <ergohand/types.hpp>
 
 #include <optional>
@@ -36,12 +37,19 @@ class TaskRegion {
 
   [[nodiscard]] int size() const noexcept { return count_; }
   [[nodiscard]] bool empty() const noexcept { return count_ == 0; }
-  /// Unit outward normal of face i (in B).
-  [[nodiscard]] Vector3<Scalar> normal(int i) const noexcept { return A_.row(i).transpose(); }
-  /// Offset of face i [m]: the face is `normal(i) · x = offset(i)`.
-  [[nodiscard]] Scalar offset(int i) const noexcept { return b_(i); }
-  /// Signed distance margin of face i at x [m]: positive inside.
+  /// Unit outward normal of face i (in B). @pre 0 ≤ i < size() (ERGOHAND_ASSERT)
+  [[nodiscard]] Vector3<Scalar> normal(int i) const noexcept {
+    ERGOHAND_ASSERT(i >= 0 && i < count_, "TaskRegion::normal: face index out of range");
+    return A_.row(i).transpose();
+  }
+  /// Offset of face i [m]: the face is `normal(i) · x = offset(i)`. @pre 0 ≤ i < size()
+  [[nodiscard]] Scalar offset(int i) const noexcept {
+    ERGOHAND_ASSERT(i >= 0 && i < count_, "TaskRegion::offset: face index out of range");
+    return b_(i);
+  }
+  /// Signed distance margin of face i at x [m]: positive inside. @pre 0 ≤ i < size()
   [[nodiscard]] Scalar margin(int i, const Vector3<Scalar>& x) const noexcept {
+    ERGOHAND_ASSERT(i >= 0 && i < count_, "TaskRegion::margin: face index out of range");
     return b_(i) - A_.row(i).dot(x);
   }
   [[nodiscard]] bool contains(const Vector3<Scalar>& x, Scalar tol = Scalar(0)) const noexcept {
@@ -113,7 +121,7 @@ struct CoordinateEquality {
   throw Error(field, "unknown axis '" + std::string(s) + "' (expected x, y or z)");
 }
 
-/// Everything the posture must achieve, in B (DESIGN.md §5).
+/// Everything the posture must achieve, in B (docs/optimisation.md §1, Eq. 8–11).
 template <typename Scalar>
 struct Task {
   TaskRegion<Scalar> region{};  ///< where the object may be presented; at least one face
@@ -129,17 +137,47 @@ struct Task {
 
 using Taskd = Task<double>;
 
-/// Checks that the task is usable: a non-empty region, finite values, non-negative distances.
+/// Plausibility ranges of a handover task (docs/optimisation.md §1): a person's reach is
+/// about 1 m, so anything far larger is a unit error. Bounds are inclusive.
+struct TaskLimits {
+  static constexpr double kMaxDistance = 2.0;      ///< [m] largest d_safe and d_elbow
+  static constexpr double kMaxExtent = 10.0;       ///< [m] largest |offset| of a face, |equality|
+  static constexpr double kMaxObjectInHand = 1.0;  ///< [m] largest ‖object_in_hand‖
+};
+
+/// Checks that the task is usable: a non-empty region whose faces lie within 10 m of B,
+/// finite values, d_safe and d_elbow in [0, 2] m, ‖object_in_hand‖ ≤ 1 m and an equality
+/// value within 10 m (TaskLimits).
 template <typename Scalar>
 [[nodiscard]] Validation validate(const Task<Scalar>& t) {
+  using L = TaskLimits;
+  using std::abs;
   using std::isfinite;
+  const auto out_of_range = [](const char* what, Scalar v, const char* range) {
+    std::ostringstream os;
+    os << what << v << " m is outside the plausible range " << range << " m";
+    return os.str();
+  };
   if (t.region.empty()) return {"task.region", "the region is empty (no halfspace given)"};
+  for (int i = 0; i < t.region.size(); ++i)
+    if (!(abs(t.region.offset(i)) <= Scalar(L::kMaxExtent)))
+      return {"task.region.halfspaces[" + std::to_string(i) + "]",
+              out_of_range("offset ", t.region.offset(i), "[-10, 10]")};
   if (!isfinite(t.d_safe) || t.d_safe < Scalar(0))
     return {"task.d_safe", "must be finite and non-negative"};
+  if (t.d_safe > Scalar(L::kMaxDistance))
+    return {"task.d_safe", out_of_range("", t.d_safe, "[0, 2]")};
   if (!isfinite(t.d_elbow) || t.d_elbow < Scalar(0))
     return {"task.d_elbow", "must be finite and non-negative"};
+  if (t.d_elbow > Scalar(L::kMaxDistance))
+    return {"task.d_elbow", out_of_range("", t.d_elbow, "[0, 2]")};
   if (!all_finite(t.object_in_hand)) return {"task.object_in_hand", "must be finite"};
+  if (t.object_in_hand.stableNorm() > Scalar(L::kMaxObjectInHand))
+    return {"task.object_in_hand",
+            out_of_range("length ", t.object_in_hand.stableNorm(), "[0, 1]")};
   if (t.equality && !isfinite(t.equality->value)) return {"task.equality.value", "must be finite"};
+  if (t.equality && abs(t.equality->value) > Scalar(L::kMaxExtent))
+    return {"task.equality.value", out_of_range("", t.equality->value, "[-10, 10]")};
   return {};
 }
 

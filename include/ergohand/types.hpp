@@ -15,7 +15,7 @@
 
 namespace ergohand {
 
-/// Number of joints of the trunk + arm model (DESIGN.md §3.1).
+/// Number of joints of the trunk + arm model (docs/model.md §2).
 inline constexpr int kNumJoints = 8;
 
 template <typename Scalar>
@@ -38,7 +38,7 @@ using JointVectord = JointVector<double>;
 using Vector3d = Vector3<double>;
 using Isometry3d = Isometry3<double>;
 
-/// Joint order of the model, index 0 = q1 (DESIGN.md §3.1). Signs are those of Xsens MVN.
+/// Joint order of the model, index 0 = q1 (docs/model.md §2). Signs are those of Xsens MVN.
 enum class Joint : int {
   TrunkFlexion = 0,              ///< q1, positive = bending forward
   ShoulderAbduction = 1,         ///< q2, positive = arm away from the body sideways
@@ -63,7 +63,7 @@ enum class Joint : int {
 [[nodiscard]] constexpr int index(Joint j) noexcept { return static_cast<int>(j); }
 
 /// Which arm is modelled. The left arm is the mirror image of the right one through B's
-/// xz-plane, with the same anatomical meaning of every joint angle (DESIGN.md §3.2).
+/// xz-plane, with the same anatomical meaning of every joint angle (docs/model.md §3).
 enum class Side { Right, Left };
 
 [[nodiscard]] constexpr const char* to_string(Side s) noexcept {

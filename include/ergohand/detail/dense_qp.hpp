@@ -13,6 +13,8 @@
 /// allocation. Real-time: yes.
 #pragma once
 
+#include <ergohand/detail/assert.hpp>
+
 #include <Eigen/Core>
 
 #include <array>
@@ -38,6 +40,9 @@ class DenseQp {
   Result solve(const Matrix& G, const Vector& g, const Rows& A, const Values& b, int num_equalities,
                Vector& x, Values& multipliers) noexcept {
     const int m = static_cast<int>(A.rows());
+    ERGOHAND_ASSERT(b.size() == A.rows(), "DenseQp::solve: one bound per constraint row");
+    ERGOHAND_ASSERT(num_equalities >= 0 && num_equalities <= m,
+                    "DenseQp::solve: num_equalities outside [0, rows]");
     multipliers.setZero(m);
     // J = L⁻ᵀ with G = L Lᵀ, so that J Jᵀ = G⁻¹; the unconstrained minimum is −J Jᵀ g.
     if (!inverse_cholesky_transpose(G)) return Result::NotConvex;

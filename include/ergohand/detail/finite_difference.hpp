@@ -5,6 +5,8 @@
 /// Internal to filters.hpp (`differentiate`).
 #pragma once
 
+#include <ergohand/detail/assert.hpp>
+
 #include <array>
 
 namespace ergohand::detail {
@@ -21,6 +23,9 @@ inline constexpr int kMaxDerivative = 3;
 template <typename Scalar>
 void fornberg_weights(Scalar z, const Scalar* x, int n, int m,
                       std::array<Scalar, kMaxStencil>& out) noexcept {
+  ERGOHAND_ASSERT(n >= 1 && n <= kMaxStencil, "fornberg_weights: n outside [1, kMaxStencil]");
+  ERGOHAND_ASSERT(m >= 0 && m <= kMaxDerivative && m < n,
+                  "fornberg_weights: m outside [0, min(kMaxDerivative, n - 1)]");
   // c[j][k]: weight of node j for the k-th derivative, updated as nodes are added.
   std::array<std::array<Scalar, kMaxDerivative + 1>, kMaxStencil> c{};
   Scalar c1 = Scalar(1);
