@@ -95,7 +95,7 @@ KDL::Chain kdl_chain() {
       KDL::Segment(KDL::Joint(KDL::Joint::None),
                    KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2),
                                             R(2, 0), R(2, 1), R(2, 2)))));
-  for (const DHRow<double>& row : model().dh)
+  for (const DHRow<double>& row : model().dh())
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ, row.sign, row.offset),
                                   KDL::Frame::DH(row.a, row.alpha, row.d, row.offset)));
   return chain;

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Tests of arm_model.hpp: the anatomical checks of DESIGN 3.2 on both arms, FK at q = 0,
+// Tests of arm_model.hpp: the anatomical checks of docs/model.md §2–§3 on both arms, FK at q = 0,
 // the carrying angle, left/right mirroring, proper segment rotations, and every Jacobian
 // against central finite differences in float and double.
 #include <ergohand/arm_model.hpp>
 #include "helpers/approx.hpp"
+#include "helpers/fixtures.hpp"
 #include "helpers/errors.hpp"
 #include "helpers/finite_difference.hpp"
 
@@ -14,6 +15,7 @@
 #include <type_traits>
 
 using namespace ergohand;
+using ergohand::test::measured_right_arm;
 using Catch::Matchers::Contains;
 using Eigen::Matrix3d;
 using ergohand::test::error_of;
@@ -69,18 +71,6 @@ Matrix3<S> rot_x(double rad) {
   return Eigen::AngleAxis<S>(S(rad), Vector3<S>::UnitX()).toRotationMatrix();
 }
 
-/// A right arm with every component non-zero.
-template <typename S>
-Anthropometry<S> measured_right_arm(S gamma = S(0)) {
-  Anthropometry<S> a;
-  a.shoulder_from_l5 = Vector3<S>(S(0.031), S(-0.198), S(0.452));
-  a.elbow_from_shoulder = Vector3<S>(S(0.018), S(0.012), S(-0.301));
-  a.wrist_from_elbow = Vector3<S>(S(0.042), S(-0.027), S(-0.248));
-  a.hand_length = S(0.19);
-  a.carrying_angle = gamma;
-  return a;
-}
-
 template <typename S>
 Anthropometry<S> for_side(const Anthropometry<S>& right, Side side) {
   return side == Side::Right ? right : right.mirrored();
@@ -109,9 +99,9 @@ Vector3<S> vee(const Matrix3<S>& W) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-// Anatomical checks (DESIGN 3.2), right arm and the mirrored left arm.
+// Anatomical checks (docs/model.md §2–§3), right arm and the mirrored left arm.
 
-TEST_CASE("anatomical checks of DESIGN 3.2 hold on both arms", "[arm_model][anatomy]") {
+TEST_CASE("anatomical checks of docs/model.md §3 hold on both arms", "[arm_model][anatomy]") {
   using S = double;
   const double t = 1e-12;
   for (Side side : kSides) {
@@ -616,10 +606,10 @@ TEST_CASE("ArmModel::cast<float> gives the same FK within float tolerance", "[ar
       CHECK(mf.side == side);
       CHECK(mf.map == map);
       CHECK(mf.anthropometry.carrying_angle == 0.3f);
-      for (std::size_t i = 0; i < mf.dh.size(); ++i) {
-        CHECK(mf.dh[i].a == Approx(md.dh[i].a).margin(1e-7));
-        CHECK(mf.dh[i].alpha == Approx(md.dh[i].alpha).margin(1e-6));
-        CHECK(mf.dh[i].sign == float(md.dh[i].sign));
+      for (std::size_t i = 0; i < mf.dh().size(); ++i) {
+        CHECK(mf.dh()[i].a == Approx(md.dh()[i].a).margin(1e-7));
+        CHECK(mf.dh()[i].alpha == Approx(md.dh()[i].alpha).margin(1e-6));
+        CHECK(mf.dh()[i].sign == float(md.dh()[i].sign));
       }
       for (int k = 0; k < 25; ++k) {
         const JointVectord q = random_posture<double>(rng);
@@ -636,7 +626,7 @@ TEST_CASE("ArmModel::cast<float> gives the same FK within float tolerance", "[ar
 
 TEST_CASE("PaperTable map: elbow 90 deg, all else 0, points the forearm sideways",
           "[arm_model][paper]") {
-  // DESIGN 3.2: this is why the library's default map departs from the printed table.
+  // docs/model.md §3.3: this is why the library's default map departs from the printed table.
   for (Side side : kSides) {
     CAPTURE(to_string(side));
     const Anthropometryd a = from_stature(1.83, side);
@@ -662,7 +652,7 @@ TEST_CASE("make_arm_model rejects invalid anthropometry with the field name",
   const Anthropometryd right = measured_right_arm(0.1);
   auto e = error_of([&] { (void)make_arm_model(right, Side::Left); });
   REQUIRE(e);
-  CHECK(e->field() == "subject.shoulder_from_l5");
+  CHECK(e->field() == "shoulder_from_l5");
   CHECK_THAT(e->reason(), Contains("wrong side for a left arm"));
   e = error_of([&] { (void)make_arm_model(right.mirrored(), Side::Right); });
   REQUIRE(e);
@@ -671,11 +661,11 @@ TEST_CASE("make_arm_model rejects invalid anthropometry with the field name",
   bad.wrist_from_elbow.setZero();
   e = error_of([&] { (void)make_arm_model(bad); });
   REQUIRE(e);
-  CHECK(e->field() == "subject.wrist_from_elbow");
+  CHECK(e->field() == "wrist_from_elbow");
   CHECK(e->reason() == "length must be positive");
   bad = right;
   bad.carrying_angle = deg_to_rad(50.0);
-  CHECK_THROWS_WITH(make_arm_model(bad), Contains("subject.carrying_angle_deg"));
+  CHECK_THROWS_WITH(make_arm_model(bad), Contains("carrying_angle: 0.872665 rad is outside"));
   CHECK_NOTHROW(make_arm_model(right));
   CHECK_NOTHROW(make_arm_model(right.mirrored(), Side::Left, JointMap::PaperTable));
 }
@@ -689,14 +679,15 @@ TEST_CASE("segment corrections are exact signed permutations; FK's column picks 
       Anthropometryd a = from_stature(1.70, side);
       a.carrying_angle = deg_to_rad(12.0);
       const ArmModeld m = make_arm_model(a, side, map);
-      REQUIRE(m.corrections_are_permutations);
-      for (const Matrix3d& C : m.segment_correction) {
+      REQUIRE(m.corrections_are_permutations());
+      for (const Matrix3d& C : m.segment_correction()) {
         CHECK((C.cwiseAbs() * Eigen::Vector3d::Ones()).isApprox(Eigen::Vector3d::Ones()));
         CHECK(C.cwiseAbs().maxCoeff() == 1.0);
         CHECK((C.transpose() * C - Matrix3d::Identity()).norm() == 0.0);
       }
-      ArmModeld general = m;  // the same corrections through the 3 × 3 product
-      general.corrections_are_permutations = false;
+      // The same corrections through the 3 × 3 product.
+      const ArmModeld general = detail::ArmModelBuilder::with_general_corrections(m);
+      REQUIRE_FALSE(general.corrections_are_permutations());
       for (int k = 0; k < 50; ++k) {
         JointVectord q;
         for (int i = 0; i < kNumJoints; ++i) q(i) = u(rng);

@@ -136,7 +136,8 @@ TEST_CASE("de Boor derivatives match central finite differences", "[bspline]") {
 
 TEST_CASE("the two-point quintic is the minimum-jerk profile with its closed forms", "[bspline]") {
   // s(τ) = Δ(10τ³ − 15τ⁴ + 6τ⁵): peak velocity 1.875 Δ/T, peak acceleration (10/√3) Δ/T²,
-  // jerk 60 Δ/T³ at the ends, ∫ jerk² dt = 720 Δ²/T⁵ (reference/anchors.md §4.2).
+  // jerk 60 Δ/T³ at the ends, ∫ jerk² dt = 720 Δ²/T⁵: with τ = t/T the jerk is
+  // (Δ/T³)(60 − 360τ + 360τ²), and ∫₀¹ (60 − 360τ + 360τ²)² dτ = 720 (docs/trajectory.md §1).
   const double T = 1.7, delta = 0.45;
   const std::array<double, 2> u{0.0, T};
   Eigen::Matrix<double, 1, 2> pts;

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Tests of dh_chain.hpp: the DH row transform, the base rotation, both joint maps (the
-// anatomical one of DESIGN 3.2 and the paper's printed Table I) and the segment-length map.
+// anatomical one of docs/model.md §3.2 and the paper's printed Table I) and the segment-length map.
 #include <ergohand/dh_chain.hpp>
 #include "helpers/approx.hpp"
+#include "helpers/fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -11,14 +12,11 @@
 #include <type_traits>
 
 using namespace ergohand;
+using ergohand::test::measured_right_arm;
+using ergohand::test::tol;
 using ergohand::test::IsApprox;
 
 namespace {
-
-template <typename S>
-double tol() {
-  return std::is_same<S, float>::value ? 2e-6 : 1e-14;
-}
 
 /// Rz(θ)·Tz(d)·Tx(a)·Rx(α) from Eigen primitives, independent of dh_transform.
 template <typename S>
@@ -29,18 +27,6 @@ Isometry3<S> reference_dh(S a, S alpha, S d, S theta) {
       Eigen::Translation<S, 3>(Vector3<S>(a, S(0), S(0))) *
       Eigen::AngleAxis<S>(alpha, Vector3<S>::UnitX());
   return T;
-}
-
-/// A right arm with all components non-zero, so every length of Table I matters.
-template <typename S>
-Anthropometry<S> measured_right_arm(S gamma = S(0)) {
-  Anthropometry<S> a;
-  a.shoulder_from_l5 = Vector3<S>(S(0.031), S(-0.198), S(0.452));
-  a.elbow_from_shoulder = Vector3<S>(S(0.018), S(0.012), S(-0.301));
-  a.wrist_from_elbow = Vector3<S>(S(0.042), S(-0.027), S(-0.248));
-  a.hand_length = S(0.19);
-  a.carrying_angle = gamma;
-  return a;
 }
 
 /// Frame origins 0…8 in B of the chain, composed from dh_transform and B_R_dh0.
@@ -124,7 +110,7 @@ TEMPLATE_TEST_CASE("TableLengths inverts the FK map of the segment vectors", "[d
   CHECK(p.radius.z() > S(0));
 }
 
-TEMPLATE_TEST_CASE("anatomical map: (s_i, o_i) and a_i, alpha_i, d_i as in DESIGN 3.2",
+TEMPLATE_TEST_CASE("anatomical map: (s_i, o_i) and a_i, alpha_i, d_i as in docs/model.md §3.2",
                    "[dh_chain]", float, double) {
   using S = TestType;
   const S h = kPi<S> / S(2), pi = kPi<S>;

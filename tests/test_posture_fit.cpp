@@ -2,6 +2,7 @@
 #include <ergohand/posture_fit.hpp>
 #include <ergohand/range_of_motion.hpp>
 #include "helpers/approx.hpp"
+#include "helpers/fixtures.hpp"
 #include "helpers/errors.hpp"
 #include "helpers/finite_difference.hpp"
 
@@ -11,6 +12,7 @@
 #include <random>
 
 using namespace ergohand;
+using ergohand::test::deg;
 using ergohand::test::error_of;
 using ergohand::test::IsApprox;
 
@@ -19,13 +21,6 @@ namespace {
 template <typename S>
 ArmModel<S> person(Side side, double gamma_deg = 15.0) {
   return make_arm_model(from_stature(S(1.76), side, static_cast<S>(deg_to_rad(gamma_deg))), side);
-}
-
-template <typename S>
-JointVector<S> deg(double a, double b, double c, double d, double e, double f, double g, double h) {
-  JointVectord v;
-  v << a, b, c, d, e, f, g, h;
-  return deg_to_rad(v).cast<S>();
 }
 
 /// Postures spread over the healthy range, all determined (elbow bent, hand off the forearm axis).
@@ -256,4 +251,79 @@ TEST_CASE("a warm start from the previous sample converges in few iterations", "
   }
   CHECK(fit.arm_residual < 1e-9);
   CHECK(worst <= 12);
+}
+
+TEST_CASE("the posture fit names each bad input with a message", "[posture_fit]") {
+  const ArmModeld model = person<double>(Side::Right);
+  const JointVectord q = deg<double>(5, 20, 30, 10, 60, -20, 15, 5);
+  const PostureMeasurement<double> good = posture_points(model, q);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto message = [&](const PostureMeasurement<double>& m, const JointVectord& prior,
+                           const JointVectord& start, const PostureFitOptionsd& o) {
+    const PostureFit<double> fit = fit_posture(model, m, prior, start, o);
+    if (fit.status != PostureFitStatus::InvalidInput) {
+      CHECK(fit.error.ok());
+      return std::string("valid");
+    }
+    // The fit reports exactly what validate(options) says about the options.
+    if (!validate(o)) CHECK(validate(o).message() == fit.error.message());
+    return fit.error.message();
+  };
+  const PostureFitOptionsd defaults;
+  CHECK(message(good, q, q, defaults) == "valid");
+  PostureMeasurement<double> m = good;
+  m.elbow_from_shoulder.x() = nan;
+  CHECK(message(m, q, q, defaults) == "measured.elbow_from_shoulder: must be finite");
+  m = good;
+  m.wrist_from_shoulder.y() = inf;
+  CHECK(message(m, q, q, defaults) == "measured.wrist_from_shoulder: must be finite");
+  m = good;
+  m.hand_point_from_shoulder.z() = -inf;
+  CHECK(message(m, q, q, defaults) == "measured.hand_point_from_shoulder: must be finite");
+  m = good;
+  m.shoulder_from_l5.z() = nan;
+  CHECK(message(m, q, q, defaults) == "measured.shoulder_from_l5: must be finite");
+  JointVectord bad = q;
+  bad(0) = nan;
+  CHECK(message(good, bad, q, defaults) == "prior[0]: joint 1 (trunk_flexion): must be finite");
+  bad = q;
+  bad(3) = inf;
+  CHECK(message(good, q, bad, defaults) ==
+        "warm_start[3]: joint 4 (shoulder_internal_rotation): must be finite");
+  PostureFitOptionsd o;
+  o.bounds.upper(2) = nan;
+  CHECK(message(good, q, q, o) ==
+        "posture_fit.bounds[2]: joint 3 (shoulder_flexion): bounds must be finite");
+  o = {};
+  o.bounds.lower(4) = 2.0;
+  o.bounds.upper(4) = 1.0;
+  CHECK_THAT(message(good, q, q, o),
+             Catch::StartsWith("posture_fit.bounds[4]: joint 5 (elbow_flexion): lower bound 2"));
+  o = {};
+  o.prior_weight(6) = -1.0;
+  CHECK(message(good, q, q, o) ==
+        "posture_fit.prior_weight[6]: joint 7 (wrist_flexion): -1 "
+        "m/rad must be finite and non-negative");
+  o = {};
+  o.hand_point_distance = -0.1;
+  CHECK(message(good, q, q, o) ==
+        "posture_fit.hand_point_distance: must be finite and "
+        "non-negative");
+  o = {};
+  o.max_iterations = -1;
+  CHECK(message(good, q, q, o) == "posture_fit.max_iterations: must be non-negative");
+  o = {};
+  o.initial_damping = nan;
+  CHECK(message(good, q, q, o) == "posture_fit.initial_damping: must be finite and positive");
+  o = {};
+  o.step_tolerance = -1e-3;
+  CHECK(message(good, q, q, o) == "posture_fit.step_tolerance: must be finite and non-negative");
+  o = {};
+  o.max_step = inf;
+  CHECK(message(good, q, q, o) == "posture_fit.max_step: must be finite and positive");
+  // The options are checked first: with bad options and bad points, the options are named.
+  m = good;
+  m.elbow_from_shoulder.x() = nan;
+  CHECK_THAT(message(m, q, q, o), Catch::StartsWith("posture_fit.max_step"));
 }

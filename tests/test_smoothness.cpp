@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // smoothness.hpp: SPARC, DLJ and LDLJ against the reference code's doctest values
 // (siva82kb/SPARC, Balasubramanian et al. 2015) and the minimum-jerk values of
-// ../shared/reference/anchors.md §5, their invariances, the FFT against a direct DFT, and
+// docs/metrics.md §7, their invariances, the FFT against a direct DFT, and
 // the validation messages.
 #include <ergohand/smoothness.hpp>
 #include "helpers/errors.hpp"
@@ -55,7 +55,7 @@ TEST_CASE("SPARC and LDLJ in single precision", "[smoothness]") {
   CHECK(log_dimensionless_jerk<float>(v, 100.0f) == Approx(-5.81636).margin(2e-3));
 }
 
-TEST_CASE("SPARC and LDLJ of a minimum-jerk speed profile (anchors §5)", "[smoothness]") {
+TEST_CASE("SPARC and LDLJ of a minimum-jerk speed profile (docs/metrics.md §7)", "[smoothness]") {
   CHECK(sparc<double>(min_jerk_speed(100.0), 100.0) == Approx(-1.406).margin(1e-3));
   CHECK(sparc<double>(min_jerk_speed(1000.0), 1000.0) == Approx(-1.402).margin(1e-3));
   CHECK(log_dimensionless_jerk<double>(min_jerk_speed(100.0), 100.0) ==

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// The personalised 8-DoF trunk + arm model: forward kinematics of every joint centre and
-/// segment frame, and geometric Jacobians of points fixed to a segment (DESIGN.md §3.2).
+/// segment frame, and geometric Jacobians of points fixed to a segment (docs/model.md §3–§6).
 ///
 /// The model (ArmModel, built once) is separate from the per-posture results (ArmFrames,
 /// written by forward_kinematics), as in pinocchio's Model/Data split. Only the right arm has
@@ -10,6 +10,7 @@
 
 #include <ergohand/anthropometry.hpp>
 #include <ergohand/detail/sincos.hpp>
+#include <ergohand/detail/type_traits.hpp>
 #include <ergohand/dh_chain.hpp>
 #include <ergohand/types.hpp>
 
@@ -21,14 +22,6 @@ namespace detail {
 inline constexpr std::array<int, 4> kSegmentDhFrame{1, 4, 6, 8};
 inline constexpr std::array<int, 4> kSegmentOrigin{0, 2, 5, 7};
 inline constexpr std::array<int, 4> kLandmarkOrigin{0, 2, 5, 7};
-
-/// Blocks template argument deduction, so that Eigen expressions convert to the parameter.
-template <typename T>
-struct NonDeduced {
-  using type = T;
-};
-template <typename T>
-using NonDeduced_t = typename NonDeduced<T>::type;
 
 template <typename Scalar>
 inline void mirror_point(Vector3<Scalar>& p) noexcept {
@@ -48,30 +41,57 @@ inline void mirror_rotation(Matrix3<Scalar>& R) noexcept {
   R(1, 2) = -R(1, 2);
   R(2, 1) = -R(2, 1);
 }
+struct ArmModelBuilder;
 }  // namespace detail
 
-/// A person's trunk + arm chain. Build it with make_arm_model(); immutable afterwards.
+/// A person's trunk + arm chain. Build it with make_arm_model(). The chain derived from the
+/// inputs (DH table, its sines and cosines, segment corrections) is private and read through
+/// const accessors, so it always matches what make_arm_model() built.
 template <typename Scalar>
 struct ArmModel {
+  /// Inputs the model was built from. Treat them as read-only: writing them does not rebuild
+  /// the chain (make_arm_model() does); validate(HandoverProblem) checks them.
   Side side{Side::Right};
   JointMap map{JointMap::Anatomical};
   /// The measurements the model was built from, for `side` (left arm: y > 0).
   Anthropometry<Scalar> anthropometry{};
+
   /// DH table of the right arm (the left arm mirrors its results).
-  std::array<DHRow<Scalar>, kNumJoints> dh{};
-  std::array<Scalar, kNumJoints> cos_alpha{}, sin_alpha{};
+  [[nodiscard]] const std::array<DHRow<Scalar>, kNumJoints>& dh() const noexcept { return dh_; }
+  /// cos αᵢ and sin αᵢ of the DH table's twists.
+  [[nodiscard]] const std::array<Scalar, kNumJoints>& cos_alpha() const noexcept {
+    return cos_alpha_;
+  }
+  [[nodiscard]] const std::array<Scalar, kNumJoints>& sin_alpha() const noexcept {
+    return sin_alpha_;
+  }
   /// Constant rotation from the DH frame to each segment frame (right arm), chosen so that at
   /// q = 0 and γ = 0 every segment frame is aligned with B.
-  std::array<Matrix3<Scalar>, 4> segment_correction{};
+  [[nodiscard]] const std::array<Matrix3<Scalar>, 4>& segment_correction() const noexcept {
+    return segment_correction_;
+  }
   /// The same corrections as signed column picks, when every one is a signed permutation
   /// (true for both joint maps, whose angles are multiples of π/2 at q = 0): column j of
-  /// `R · C` is `sign · R.col(|pick| − 1)` with pick = ±(1 + source column). Saves FK four
-  /// 3 × 3 products.
-  std::array<std::array<int, 3>, 4> correction_pick{};
-  bool corrections_are_permutations{false};
+  /// `R · C` is `sign · R.col(|pick| − 1)` with pick = ±(1 + source column).
+  [[nodiscard]] const std::array<std::array<int, 3>, 4>& correction_pick() const noexcept {
+    return correction_pick_;
+  }
+  /// True when correction_pick() holds (forward kinematics then picks columns instead of
+  /// multiplying by segment_correction()).
+  [[nodiscard]] bool corrections_are_permutations() const noexcept {
+    return corrections_are_permutations_;
+  }
 
   template <typename NewScalar>
   [[nodiscard]] ArmModel<NewScalar> cast() const;
+
+ private:
+  friend struct detail::ArmModelBuilder;
+  std::array<DHRow<Scalar>, kNumJoints> dh_{};
+  std::array<Scalar, kNumJoints> cos_alpha_{}, sin_alpha_{};
+  std::array<Matrix3<Scalar>, 4> segment_correction_{};
+  std::array<std::array<int, 3>, 4> correction_pick_{};
+  bool corrections_are_permutations_{false};
 };
 
 using ArmModeld = ArmModel<double>;
@@ -97,7 +117,7 @@ void right_arm_forward(const ArmModel<Scalar>& model, const Eigen::MatrixBase<De
   std::array<Scalar, kNumJoints> thetas, sines, cosines;
   for (int i = 0; i < kNumJoints; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    thetas[k] = model.dh[k].theta(Scalar(q(i)));
+    thetas[k] = model.dh()[k].theta(Scalar(q(i)));
   }
   sincos(thetas, sines, cosines);
   Matrix3<Scalar> R = B_R_dh0<Scalar>();
@@ -106,7 +126,7 @@ void right_arm_forward(const ArmModel<Scalar>& model, const Eigen::MatrixBase<De
   int seg = 0;
   for (int i = 0; i < kNumJoints; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const DHRow<Scalar>& row = model.dh[k];
+    const DHRow<Scalar>& row = model.dh()[k];
     const Vector3<Scalar> x = R.col(0), y = R.col(1), z = R.col(2);
     out.axis[k] = row.sign * z;
     const Scalar st = sines[k], ct = cosines[k];
@@ -114,26 +134,101 @@ void right_arm_forward(const ArmModel<Scalar>& model, const Eigen::MatrixBase<De
     const Vector3<Scalar> y_rot = ct * y - st * x;
     o += row.d * z + row.a * x_new;
     R.col(0) = x_new;
-    R.col(1) = model.cos_alpha[k] * y_rot + model.sin_alpha[k] * z;
-    R.col(2) = model.cos_alpha[k] * z - model.sin_alpha[k] * y_rot;
+    R.col(1) = model.cos_alpha()[k] * y_rot + model.sin_alpha()[k] * z;
+    R.col(2) = model.cos_alpha()[k] * z - model.sin_alpha()[k] * y_rot;
     out.origin[k + 1] = o;
     if (seg < 4 && i + 1 == kSegmentDhFrame[static_cast<std::size_t>(seg)]) {
       const auto s = static_cast<std::size_t>(seg);
       Matrix3<Scalar>& S = out.segment_rotation[s];
       if (!apply_correction) {
         S = R;
-      } else if (model.corrections_are_permutations) {
+      } else if (model.corrections_are_permutations()) {
         for (int j = 0; j < 3; ++j) {
-          const int pick = model.correction_pick[s][static_cast<std::size_t>(j)];
+          const int pick = model.correction_pick()[s][static_cast<std::size_t>(j)];
           S.col(j) = pick > 0 ? R.col(pick - 1) : (-R.col(-pick - 1)).eval();
         }
       } else {
-        S = R * model.segment_correction[s];
+        S = R * model.segment_correction()[s];
       }
       ++seg;
     }
   }
 }
+}  // namespace detail
+
+namespace detail {
+/// Builds ArmModel's derived chain (the one place that writes it).
+struct ArmModelBuilder {
+  template <typename Scalar>
+  static ArmModel<Scalar> build(const Anthropometry<Scalar>& anthropometry, Side side,
+                                JointMap map) {
+    validate(anthropometry, side).throw_if_invalid();
+    ArmModel<Scalar> m;
+    m.side = side;
+    m.map = map;
+    m.anthropometry = anthropometry;
+    const Anthropometry<Scalar> right =
+        side == Side::Right ? anthropometry : anthropometry.mirrored();
+    m.dh_ = arm_dh_table(right, map);
+    for (std::size_t i = 0; i < m.dh_.size(); ++i) {
+      using std::cos;
+      using std::sin;
+      m.cos_alpha_[i] = cos(m.dh_[i].alpha);
+      m.sin_alpha_[i] = sin(m.dh_[i].alpha);
+    }
+    // Segment corrections come from the chain at q = 0 without the carrying angle, so that γ
+    // shows as a real tilt of the forearm and hand frames.
+    ArmModel<Scalar> straight = m;
+    Anthropometry<Scalar> no_gamma = right;
+    no_gamma.carrying_angle = Scalar(0);
+    straight.dh_ = arm_dh_table(no_gamma, map);
+    for (std::size_t i = 0; i < m.dh_.size(); ++i) {
+      using std::cos;
+      using std::sin;
+      straight.cos_alpha_[i] = cos(straight.dh_[i].alpha);
+      straight.sin_alpha_[i] = sin(straight.dh_[i].alpha);
+    }
+    ArmFrames<Scalar> zero;
+    detail::right_arm_forward(straight, JointVector<Scalar>::Zero(), zero, false);
+    m.corrections_are_permutations_ = true;
+    for (std::size_t s = 0; s < 4; ++s) {
+      Matrix3<Scalar>& C = m.segment_correction_[s];
+      C = zero.segment_rotation[s].transpose();
+      // A signed permutation up to rounding (cos(π/2) ≈ 6e-17): remember which column of R
+      // each column of R · C is, and make C exact.
+      Matrix3<Scalar> exact = Matrix3<Scalar>::Zero();
+      for (int j = 0; j < 3; ++j) {
+        int pick = 0;
+        for (int i = 0; i < 3; ++i) {
+          using std::abs;
+          if (abs(abs(C(i, j)) - Scalar(1)) < Scalar(1e-9)) {
+            pick = C(i, j) > Scalar(0) ? i + 1 : -(i + 1);
+            exact(i, j) = C(i, j) > Scalar(0) ? Scalar(1) : Scalar(-1);
+          }
+        }
+        if (pick == 0) m.corrections_are_permutations_ = false;
+        m.correction_pick_[s][static_cast<std::size_t>(j)] = pick;
+      }
+      if ((C - exact).cwiseAbs().maxCoeff() > Scalar(1e-9)) m.corrections_are_permutations_ = false;
+    }
+    if (m.corrections_are_permutations_)
+      for (std::size_t s = 0; s < 4; ++s)
+        for (int j = 0; j < 3; ++j) {
+          const int pick = m.correction_pick_[s][static_cast<std::size_t>(j)];
+          m.segment_correction_[s].col(j).setZero();
+          m.segment_correction_[s](std::abs(pick) - 1, j) = pick > 0 ? Scalar(1) : Scalar(-1);
+        }
+    return m;
+  }
+
+  /// A copy of `m` whose forward kinematics multiplies by segment_correction() instead of
+  /// picking columns (the same result; for tests of the general path).
+  template <typename Scalar>
+  static ArmModel<Scalar> with_general_corrections(ArmModel<Scalar> m) noexcept {
+    m.corrections_are_permutations_ = false;
+    return m;
+  }
+};
 }  // namespace detail
 
 /// Builds the model of one arm.
@@ -145,63 +240,7 @@ template <typename Scalar>
 [[nodiscard]] ArmModel<Scalar> make_arm_model(const Anthropometry<Scalar>& anthropometry,
                                               Side side = Side::Right,
                                               JointMap map = JointMap::Anatomical) {
-  validate(anthropometry, side).throw_if_invalid();
-  ArmModel<Scalar> m;
-  m.side = side;
-  m.map = map;
-  m.anthropometry = anthropometry;
-  const Anthropometry<Scalar> right =
-      side == Side::Right ? anthropometry : anthropometry.mirrored();
-  m.dh = arm_dh_table(right, map);
-  for (std::size_t i = 0; i < m.dh.size(); ++i) {
-    using std::cos;
-    using std::sin;
-    m.cos_alpha[i] = cos(m.dh[i].alpha);
-    m.sin_alpha[i] = sin(m.dh[i].alpha);
-  }
-  // Segment corrections come from the chain at q = 0 without the carrying angle, so that γ
-  // shows as a real tilt of the forearm and hand frames.
-  ArmModel<Scalar> straight = m;
-  Anthropometry<Scalar> no_gamma = right;
-  no_gamma.carrying_angle = Scalar(0);
-  straight.dh = arm_dh_table(no_gamma, map);
-  for (std::size_t i = 0; i < m.dh.size(); ++i) {
-    using std::cos;
-    using std::sin;
-    straight.cos_alpha[i] = cos(straight.dh[i].alpha);
-    straight.sin_alpha[i] = sin(straight.dh[i].alpha);
-  }
-  ArmFrames<Scalar> zero;
-  detail::right_arm_forward(straight, JointVector<Scalar>::Zero(), zero, false);
-  m.corrections_are_permutations = true;
-  for (std::size_t s = 0; s < 4; ++s) {
-    Matrix3<Scalar>& C = m.segment_correction[s];
-    C = zero.segment_rotation[s].transpose();
-    // A signed permutation up to rounding (cos(π/2) ≈ 6e-17): remember which column of R
-    // each column of R · C is, and make C exact.
-    Matrix3<Scalar> exact = Matrix3<Scalar>::Zero();
-    for (int j = 0; j < 3; ++j) {
-      int pick = 0;
-      for (int i = 0; i < 3; ++i) {
-        using std::abs;
-        if (abs(abs(C(i, j)) - Scalar(1)) < Scalar(1e-9)) {
-          pick = C(i, j) > Scalar(0) ? i + 1 : -(i + 1);
-          exact(i, j) = C(i, j) > Scalar(0) ? Scalar(1) : Scalar(-1);
-        }
-      }
-      if (pick == 0) m.corrections_are_permutations = false;
-      m.correction_pick[s][static_cast<std::size_t>(j)] = pick;
-    }
-    if ((C - exact).cwiseAbs().maxCoeff() > Scalar(1e-9)) m.corrections_are_permutations = false;
-  }
-  if (m.corrections_are_permutations)
-    for (std::size_t s = 0; s < 4; ++s)
-      for (int j = 0; j < 3; ++j) {
-        const int pick = m.correction_pick[s][static_cast<std::size_t>(j)];
-        m.segment_correction[s].col(j).setZero();
-        m.segment_correction[s](std::abs(pick) - 1, j) = pick > 0 ? Scalar(1) : Scalar(-1);
-      }
-  return m;
+  return detail::ArmModelBuilder::build(anthropometry, side, map);
 }
 
 template <typename Scalar>
@@ -275,7 +314,7 @@ void point_jacobian(const ArmFrames<Scalar>& frames, Segment s,
   for (int j = 0; j < kNumJoints; ++j) {
     const auto k = static_cast<std::size_t>(j);
     // ω_j × (p − o_j) written out, with a select rather than a branch for the joints that do
-    // not move s: about 3× faster than Eigen's cross() into a column here (bench_kinematics).
+    // not move s (docs/model.md §6).
     const Vector3<Scalar>& w = frames.axis[k];
     const Vector3<Scalar> r = B_p - frames.origin[k];
     const bool moves = j < n;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// Standard (distal) Denavit–Hartenberg rows and the 8-joint trunk + arm table of the paper's
-/// Table I, with the library's anatomical joint map or the paper's literal one (DESIGN.md §3.2).
+/// Table I, with the library's anatomical joint map or the paper's literal one (docs/model.md §3).
 #pragma once
 
 #include <ergohand/anthropometry.hpp>
@@ -39,7 +39,7 @@ template <typename Scalar>
 
 /// How joint angles map to DH angles θ_i.
 enum class JointMap {
-  /// The library's map (default): positive q follows DESIGN.md §3.1 and o_4 = 0, so that
+  /// The library's map (default): positive q follows docs/model.md §2 and o_4 = 0, so that
   /// "elbow 90°, all else 0" points the forearm forward.
   Anatomical,
   /// The paper's Table I exactly as printed: all signs +1 and θ_4 = q_4 − π/2.

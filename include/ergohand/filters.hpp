@@ -10,6 +10,7 @@
 #pragma once
 
 #include <ergohand/detail/finite_difference.hpp>
+#include <ergohand/detail/type_traits.hpp>
 #include <ergohand/types.hpp>
 
 #include <Eigen/Cholesky>
@@ -24,20 +25,12 @@ namespace ergohand {
 template <typename Scalar>
 using SampleVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
-namespace detail {
-/// Keeps a parameter out of template argument deduction, so that plain vectors, maps and
-/// blocks bind to `Eigen::Ref` parameters once another argument has fixed Scalar.
-template <typename T>
-struct Undeduced {
-  using type = T;
-};
-}  // namespace detail
 /// `Eigen::Ref<const SampleVector<Scalar>>` whose Scalar is not deduced from the argument.
 template <typename Scalar>
-using ConstSamplesRef = typename detail::Undeduced<Eigen::Ref<const SampleVector<Scalar>>>::type;
+using ConstSamplesRef = detail::NonDeduced_t<Eigen::Ref<const SampleVector<Scalar>>>;
 /// Writable counterpart of ConstSamplesRef.
 template <typename Scalar>
-using SamplesRef = typename detail::Undeduced<Eigen::Ref<SampleVector<Scalar>>>::type;
+using SamplesRef = detail::NonDeduced_t<Eigen::Ref<SampleVector<Scalar>>>;
 
 /// One second-order section `(b0 + b1 z⁻¹ + b2 z⁻²) / (1 + a1 z⁻¹ + a2 z⁻²)`.
 template <typename Scalar>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
-/// Metrics of a recorded motion (DESIGN.md §7, docs/metrics.md): validation of sampled data,
+/// Metrics of a recorded motion (docs/metrics.md): validation of sampled data,
 /// the compensation cost Ψ[k] and its mean Ψ̄ over the approach phase, movement onset on joint
 /// speed, task duration, the blocked joints' excursion and the jerk integral J.
 ///
@@ -11,6 +11,7 @@
 #pragma once
 
 #include <ergohand/costs.hpp>
+#include <ergohand/detail/type_traits.hpp>
 #include <ergohand/filters.hpp>
 #include <ergohand/impairment.hpp>
 #include <ergohand/types.hpp>
@@ -28,8 +29,7 @@ using JointSamples = Eigen::Matrix<Scalar, Eigen::Dynamic, kNumJoints>;
 using JointSamplesd = JointSamples<double>;
 /// `Eigen::Ref<const JointSamples<Scalar>>` whose Scalar is not deduced from the argument.
 template <typename Scalar>
-using ConstJointSamplesRef =
-    typename detail::Undeduced<Eigen::Ref<const JointSamples<Scalar>>>::type;
+using ConstJointSamplesRef = detail::NonDeduced_t<Eigen::Ref<const JointSamples<Scalar>>>;
 
 /// Checks sampled data before any metric: at least `min_samples` samples, as many rows in
 /// `values` as times, finite values, strictly increasing times. Messages name the field

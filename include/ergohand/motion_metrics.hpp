@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
-/// Every metric of one recorded handover in one call (DESIGN.md §7, docs/metrics.md): optional
+/// Every metric of one recorded handover in one call (docs/metrics.md): optional
 /// zero-phase filtering, joint velocity and jerk, movement onset, the approach phase
 /// [onset, end event], Ψ̄, max Ψ, the jerk integral J, SPARC, LDLJ and the blocked joints'
 /// largest excursion. This is what `ergohand metrics` reports.

@@ -20,7 +20,10 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace ergohand {
 
@@ -87,6 +90,9 @@ struct PostureFit {
   Scalar cost{0};     ///< final value of both stages' objectives together [m²]
   int iterations{0};  ///< both stages together
   PostureFitStatus status{PostureFitStatus::InvalidInput};
+  /// Empty unless status is InvalidInput: the offending input (`measured.elbow_from_shoulder`,
+  /// `prior[4]`, `warm_start[0]`, `posture_fit.max_step`, ...) and why.
+  Validation error;
 };
 
 /// Checks the options (finite ordered bounds, finite non-negative weights and distance,
@@ -153,22 +159,31 @@ void posture_residuals(const ArmFrames<Scalar>& f, const PostureMeasurement<Scal
   J->template block<3, kNumJoints>(9, 0) = Jp - Js;
 }
 
+/// Checks every input of fit_posture() and names the first bad one; validate(options) first.
+/// Strings are built on the error path only. Real-time: yes when the inputs are valid.
 template <typename Scalar>
-[[nodiscard]] bool posture_fit_inputs_ok(const PostureMeasurement<Scalar>& m,
-                                         const JointVector<Scalar>& prior,
-                                         const PostureFitOptions<Scalar>& o) noexcept {
-  using std::isfinite;
-  if (!all_finite(m.elbow_from_shoulder) || !all_finite(m.wrist_from_shoulder) ||
-      !all_finite(m.hand_point_from_shoulder) || !all_finite(m.shoulder_from_l5) ||
-      !all_finite(prior) || !all_finite(o.bounds.lower) || !all_finite(o.bounds.upper) ||
-      !all_finite(o.prior_weight))
-    return false;
-  if ((o.bounds.lower.array() > o.bounds.upper.array()).any()) return false;
-  if ((o.prior_weight.array() < Scalar(0)).any()) return false;
-  return isfinite(o.hand_point_distance) && o.hand_point_distance >= Scalar(0) &&
-         o.max_iterations >= 0 && isfinite(o.initial_damping) && o.initial_damping > Scalar(0) &&
-         isfinite(o.step_tolerance) && o.step_tolerance >= Scalar(0) && isfinite(o.max_step) &&
-         o.max_step > Scalar(0);
+[[nodiscard]] Validation check_posture_fit_inputs(const PostureMeasurement<Scalar>& m,
+                                                  const JointVector<Scalar>& prior,
+                                                  const JointVector<Scalar>& warm_start,
+                                                  const PostureFitOptions<Scalar>& o) {
+  if (Validation v = validate(o); !v) return v;
+  const std::pair<const Vector3<Scalar>*, const char*> points[] = {
+      {&m.elbow_from_shoulder, "measured.elbow_from_shoulder"},
+      {&m.wrist_from_shoulder, "measured.wrist_from_shoulder"},
+      {&m.hand_point_from_shoulder, "measured.hand_point_from_shoulder"},
+      {&m.shoulder_from_l5, "measured.shoulder_from_l5"}};
+  for (const auto& [p, name] : points)
+    if (!all_finite(*p)) return {name, "must be finite"};
+  const std::pair<const JointVector<Scalar>*, const char*> angles[] = {{&prior, "prior"},
+                                                                       {&warm_start, "warm_start"}};
+  for (const auto& [v, name] : angles)
+    for (int i = 0; i < kNumJoints; ++i) {
+      using std::isfinite;
+      if (!isfinite((*v)(i)))
+        return {std::string(name) + "[" + std::to_string(i) + "]",
+                "joint " + std::to_string(i + 1) + " (" + joint_name(i) + "): must be finite"};
+    }
+  return {};
 }
 
 /// One stage: joints [First, Last) free, the others fixed; residual rows [Row, Row + Rows).
@@ -240,9 +255,10 @@ Scalar posture_stage(const ArmModel<Scalar>& model, const PostureMeasurement<Sca
 /// @param measured points in B [m]
 /// @param prior joint angles q̄ [rad] the fit is regularised towards (e.g. MVN's own angles)
 /// @param warm_start first iterate [rad] (e.g. the previous frame's fit), projected into bounds
-/// @return the fit; status InvalidInput (q = prior projected into the bounds when those are
-///         usable) when any input is not finite or an option is out of range
-/// Real-time: yes (no allocation, no exceptions; fixed iteration budget).
+/// @return the fit; status InvalidInput with `error` naming the first bad input (the options
+///         as validate(options), then `measured.*`, `prior[i]`, `warm_start[i]` not finite),
+///         and q = prior projected into the bounds when those are usable
+/// Real-time: yes (no exceptions, fixed iteration budget; allocates only for an error message).
 template <typename Scalar>
 [[nodiscard]] PostureFit<Scalar> fit_posture(
     const ArmModel<Scalar>& model, const PostureMeasurement<Scalar>& measured,
@@ -250,8 +266,9 @@ template <typename Scalar>
     const detail::NonDeduced_t<JointVector<Scalar>>& warm_start,
     const PostureFitOptions<Scalar>& options) noexcept {
   PostureFit<Scalar> out;
-  if (!detail::posture_fit_inputs_ok(measured, prior, options) || !all_finite(warm_start)) {
+  if (Validation v = detail::check_posture_fit_inputs(measured, prior, warm_start, options); !v) {
     out.status = PostureFitStatus::InvalidInput;
+    out.error = std::move(v);
     if (all_finite(prior) && all_finite(options.bounds.lower) && all_finite(options.bounds.upper))
       out.q = prior.cwiseMax(options.bounds.lower).cwiseMin(options.bounds.upper);
     return out;

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <ergohand/detail/fft.hpp>
+#include <ergohand/detail/type_traits.hpp>
 #include <ergohand/filters.hpp>
 #include <ergohand/types.hpp>
 
@@ -65,7 +66,7 @@ template <typename Scalar>
 [[nodiscard]] Scalar sparc(
     const ConstSamplesRef<Scalar>& speed, Scalar sample_rate_hz,
     const SparcOptions<Scalar>& options,
-    typename detail::Undeduced<Eigen::Ref<SpectrumVector<Scalar>>>::type scratch) noexcept {
+    detail::NonDeduced_t<Eigen::Ref<SpectrumVector<Scalar>>> scratch) noexcept {
   using std::abs;
   using std::sqrt;
   const Eigen::Index n = speed.size();
