@@ -1,264 +1,111 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The `ergohand` command-line tool: parses the command line, reads requests, dispatches them to
-// json_io.hpp and writes the responses. The contract is ../shared/CLI.md; see docs/cli.md.
+// The `ergohand` command-line tool (docs/cli.md): one CLI11 subcommand per command, each
+// registered by its file in commands/; errors become one `error: <field>: <reason>` line and
+// the documented exit code.
+#include "commands/fk.hpp"
+#include "commands/listen.hpp"
+#include "commands/metrics.hpp"
+#include "commands/mvnx.hpp"
+#include "commands/plan.hpp"
+#include "commands/replay.hpp"
+#include "commands/requests.hpp"
+#include "commands/solve.hpp"
+#include "failure.hpp"
 #include "help.hpp"
-#include "json_io.hpp"
-#include "plan.hpp"
-#include "metrics.hpp"
-#include "mvnx.hpp"
-#include "stream.hpp"
+#include "io.hpp"
 
-#include <csignal>
-#include <fstream>
-#include <functional>
-#include <iostream>
-#include <iterator>
-#include <memory>
-#include <stdexcept>
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
 namespace {
 
-using ergohand::Error;
-using ergohand::cli::json;
+using namespace ergohand::cli;
 
-constexpr int kExitOk = 0;
-constexpr int kExitInternal = 1;
-constexpr int kExitInvalid = 2;
-
-/// Reading the input or writing a response failed: exit code 1, as for any internal failure.
-class IoFailure : public std::runtime_error {
- public:
-  IoFailure(std::string field, const std::string& reason)
-      : std::runtime_error(reason), field_(std::move(field)) {}
-  [[nodiscard]] const std::string& field() const noexcept { return field_; }
-
- private:
-  std::string field_;
-};
-
-struct Options {
-  std::string input;   ///< empty: stdin
-  std::string output;  ///< empty: stdout
-  bool batch{false};
-  bool help{false};
-  bool csv{false};  ///< plan: the samples as CSV
-};
-
-/// The error line of the contract; always exactly one line.
-void print_error(const std::string& field, const std::string& reason) {
-  std::string line = "error: " + field + ": " + reason;
-  for (char& c : line)
-    if (c == '\n' || c == '\r') c = ' ';
-  std::cerr << line << '\n' << std::flush;
-}
-
-Options parse_options(const std::vector<std::string>& args) {
-  Options o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const std::size_t eq = a.find('=');
-    const std::string name = a.substr(0, eq);
-    if (a == "--help" || a == "-h") {
-      o.help = true;
-    } else if (a == "--batch") {
-      o.batch = true;
-    } else if (a == "--csv") {
-      o.csv = true;
-    } else if (name == "--input" || name == "--output") {
-      std::string value;
-      if (eq != std::string::npos)
-        value = a.substr(eq + 1);
-      else if (i + 1 < args.size())
-        value = args[++i];
-      if (value.empty()) throw Error(name, "needs a file name");
-      (name == "--input" ? o.input : o.output) = value;
-    } else if (a.rfind('-', 0) == 0) {
-      throw Error(a, "unknown option (see ergohand --help)");
-    } else {
-      throw Error("command", "unexpected argument '" + a + "'");
-    }
-  }
-  return o;
-}
-
-/// stdin, or the --input file opened into `file`.
-std::istream& open_input(const Options& o, std::ifstream& file) {
-  if (o.input.empty()) return std::cin;
-  file.open(o.input, std::ios::binary);
-  if (!file) throw Error("--input", "cannot open '" + o.input + "'");
-  return file;
-}
-
-/// The whole input: one request.
-std::string read_all(const Options& o) {
-  std::ifstream file;
-  std::istream& in = open_input(o, file);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-/// Where responses go: stdout or a file opened only once there is something to write.
-class Output {
- public:
-  explicit Output(std::string path) : path_(std::move(path)) {}
-
-  void write_line(const json& response) {
-    // Serialise first so that a failure cannot leave half an object behind; invalid UTF-8
-    // (only possible inside echoed error text) is replaced rather than thrown.
-    write_text(response.dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
-  }
-
-  /// Writes complete text (a JSON line, or plan's whole CSV) in one go.
-  void write_text(const std::string& line) {
-    std::ostream& os = stream();
-    os << line << std::flush;
-    if (!os)
-      throw IoFailure("output",
-                      "cannot write to " + (path_.empty() ? "stdout" : "'" + path_ + "'"));
-  }
-
- private:
-  std::ostream& stream() {
-    if (path_.empty()) return std::cout;
-    if (!file_) {
-      file_ = std::make_unique<std::ofstream>(path_, std::ios::binary | std::ios::trunc);
-      if (!*file_) throw Error("--output", "cannot open '" + path_ + "' for writing");
-    }
-    return *file_;
-  }
-
-  std::string path_;
-  std::unique_ptr<std::ofstream> file_;
-};
-
-using Handler = std::function<json(const json&)>;
-
-/// One request in, one response out; any failure leaves stdout untouched.
-int run_single(const Handler& handle, const Options& o) {
-  const json response = handle(ergohand::cli::parse_request(read_all(o)));
-  Output(o.output).write_line(response);
-  return kExitOk;
-}
-
-/// JSON Lines: a bad line is answered in place and the others still run.
-int run_batch(const Handler& handle, const Options& o) {
-  std::ifstream file;
-  std::istream& in = open_input(o, file);
-  Output out(o.output);
-  int code = kExitOk;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    json response;
-    try {
-      response = handle(ergohand::cli::parse_request(line));
-    } catch (const Error& e) {
-      response = {{"status", "invalid_input"}, {"error", e.what()}, {"field", e.field()}};
-      if (code == kExitOk) code = kExitInvalid;
-    } catch (const std::exception& e) {
-      response = {{"status", "internal_error"}, {"error", std::string("internal: ") + e.what()}};
-      code = kExitInternal;
-    }
-    out.write_line(response);
-  }
-  if (in.bad()) throw IoFailure("input", "read error");
-  return code;
-}
-
+/// Parses the command line and runs the selected command. @return the exit code
 int run(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty()) throw Error("command", "missing (see ergohand --help)");
-  const std::string& command = args.front();
-  if (command == "--help" || command == "-h") {
-    std::cout << ergohand::cli::kMainHelp;
-    return kExitOk;
-  }
-  if (command == "--version") {
-    std::cout << "ergohand " << ergohand::kVersion << '\n';
-    return kExitOk;
-  }
-  if (command == "metrics") {
-    const ergohand::cli::MetricsCommand c =
-        ergohand::cli::parse_metrics_command({args.begin() + 1, args.end()});
-    if (!c.help) return ergohand::cli::run_metrics(c);
-    std::cout << ergohand::cli::metrics_help();
-    return kExitOk;
-  }
-  if (command == "mvnx") {
-    const ergohand::cli::MvnxCommand c =
-        ergohand::cli::parse_mvnx_command({args.begin() + 1, args.end()});
-    if (!c.help) return ergohand::cli::run_mvnx(c);
-    std::cout << ergohand::cli::mvnx_help();
-    return kExitOk;
-  }
-  if (command == "listen" || command == "replay") {
-    const std::vector<std::string> rest(args.begin() + 1, args.end());
-    if (command == "listen") {
-      const ergohand::cli::ListenOptions o = ergohand::cli::parse_listen_options(rest);
-      if (!o.help) return ergohand::cli::run_listen(o);
-      std::cout << ergohand::cli::listen_help();
-      return kExitOk;
-    }
-    const ergohand::cli::ReplayOptions o = ergohand::cli::parse_replay_options(rest);
-    if (!o.help) return ergohand::cli::run_replay(o);
-    std::cout << ergohand::cli::replay_help();
-    return kExitOk;
-  }
+  CLI::App app{"ergohand"};
+  app.set_help_flag();
+  app.allow_extras();
+  app.require_subcommand(0, 1);
+  bool help = false, version = false;
+  app.add_flag("-h,--help", help);
+  app.add_flag("--version", version);
 
-  std::unique_ptr<ergohand::HandoverOptimizer> optimizer;
-  Handler handle;
-  std::string help;
-  if (command == "fk") {
-    handle = ergohand::cli::run_fk;
-    help = ergohand::cli::fk_help();
-  } else if (command == "solve") {
-    optimizer = std::make_unique<ergohand::HandoverOptimizer>();
-    handle = [&optimizer](const json& r) { return ergohand::cli::run_solve(r, *optimizer); };
-    help = ergohand::cli::solve_help();
-  } else if (command == "plan") {
-    handle = ergohand::cli::run_plan;
-    help = ergohand::cli::plan_help();
-  } else {
-    throw Error("command", "unknown command '" + command + "' (see ergohand --help)");
-  }
+  Runner runner;
+  register_fk(app, runner);
+  register_solve(app, runner);
+  register_plan(app, runner);
+  register_metrics(app, runner);
+  register_mvnx(app, runner);
+  register_listen(app, runner);
+  register_replay(app, runner);
 
-  const Options o = parse_options({args.begin() + 1, args.end()});
-  if (o.help) {
-    std::cout << help;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ArgumentMismatch& e) {
+    // CLI11 writes "<option>: 1 required TEXT missing" for an option without its value.
+    const std::string what = e.what();
+    const std::size_t colon = what.find(':');
+    if (what.rfind("-", 0) == 0 && colon != std::string::npos)
+      throw Failure(excerpt(what.substr(0, colon)), "needs a value");
+    throw Failure("command", excerpt(what, kMaxErrorLine));
+  } catch (const CLI::ParseError& e) {
+    throw Failure("command", excerpt(e.what(), kMaxErrorLine));
+  }
+  if (runner) return runner();
+  const std::vector<std::string> extras = app.remaining();
+  if (!extras.empty()) {
+    const std::string& a = extras.front();
+    if (a.size() > 1 && a[0] == '-')
+      throw Failure(excerpt(a.substr(0, a.find('='))), "unknown option (see ergohand --help)");
+    throw Failure("command", "unknown command " + quote(a) + " (see ergohand --help)");
+  }
+  if (help) {
+    Output(std::string()).write_text(kMainHelp);
     return kExitOk;
   }
-  if (o.csv) {
-    if (command != "plan") throw Error("--csv", "only for plan");
-    if (o.batch) throw Error("--csv", "cannot be combined with --batch");
-    const std::string csv = ergohand::cli::run_plan_csv(ergohand::cli::parse_request(read_all(o)));
-    Output(o.output).write_text(csv);
+  if (version) {
+    Output(std::string()).write_text(std::string("ergohand ") + ergohand::kVersion + "\n");
     return kExitOk;
   }
-  return o.batch ? run_batch(handle, o) : run_single(handle, o);
+  throw Failure("command", "missing (see ergohand --help)");
+}
+
+/// Writes the error line; a failure to do so cannot be reported anywhere else.
+int report(const std::string& field, const std::string& reason, int code) {
+  const std::string line = error_line(field, reason);
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(2, line.data() + done, line.size() - done);
+    if (n > 0)
+      done += static_cast<std::size_t>(n);
+    else if (n < 0 && errno != EINTR)
+      break;
+  }
+  return code;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  // A closed pipe must surface as a write error (exit 1), not kill the process.
-  std::signal(SIGPIPE, SIG_IGN);
+  guard_standard_streams();
+  install_signal_handlers();
   try {
     return run(argc, argv);
-  } catch (const Error& e) {
-    print_error(e.field(), e.reason());
-    return kExitInvalid;
-  } catch (const IoFailure& e) {
-    print_error(e.field(), e.what());
-    return kExitInternal;
-  } catch (const ergohand::cli::StreamFailure& e) {
-    print_error(e.field(), e.what());
-    return kExitInternal;
+  } catch (const Failure& e) {
+    return report(e.field(), e.reason(), e.exit_code());
+  } catch (const ergohand::Error& e) {
+    const Failure f = as_failure(e);
+    return report(f.field(), f.reason(), kExitInvalid);
+  } catch (const std::bad_alloc&) {
+    return report("internal", "out of memory", kExitInternal);
   } catch (const std::exception& e) {
-    print_error("internal", e.what());
-    return kExitInternal;
+    return report("internal", e.what(), kExitInternal);
   } catch (...) {
-    print_error("internal", "unknown failure");
-    return kExitInternal;
+    return report("internal", "unknown failure", kExitInternal);
   }
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// Runs the built `ergohand` binary as a child process, with temporary files for stdin, stdout
-/// and stderr, for the CLI contract tests (../shared/CLI.md). The test target must define
+/// and stderr, for the CLI contract tests (docs/cli.md). The test target must define
 /// ERGOHAND_CLI_PATH (tests/CMakeLists.txt does, through a generator expression).
 #pragma once
 
@@ -58,12 +58,23 @@ struct Run {
   std::string out, err;
 };
 
-/// Runs `ergohand args...` with `input` on stdin.
-inline Run run_cli(const std::vector<std::string>& args, const std::string& input = "") {
+/// Where the child's stdin comes from, when not from a file holding the input.
+struct Stdin {
+  std::string path;    ///< open this path (a directory, say) read-only as stdin
+  bool closed{false};  ///< start the child with fd 0 closed
+};
+
+/// Runs `ergohand args...` with `input` on stdin, or the stdin `special` describes.
+inline Run run_cli_with(const std::vector<std::string>& args, const std::string& input,
+                        const Stdin& special) {
   TempFile in(input), out, err;
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, in.path().c_str(), O_RDONLY, 0);
+  if (special.closed)
+    posix_spawn_file_actions_addclose(&actions, 0);
+  else
+    posix_spawn_file_actions_addopen(
+        &actions, 0, special.path.empty() ? in.path().c_str() : special.path.c_str(), O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, out.path().c_str(), O_WRONLY | O_TRUNC, 0);
   posix_spawn_file_actions_addopen(&actions, 2, err.path().c_str(), O_WRONLY | O_TRUNC, 0);
   std::vector<std::string> storage{ERGOHAND_CLI_PATH};
@@ -82,6 +93,11 @@ inline Run run_cli(const std::vector<std::string>& args, const std::string& inpu
   r.out = out.read();
   r.err = err.read();
   return r;
+}
+
+/// Runs `ergohand args...` with `input` on stdin.
+inline Run run_cli(const std::vector<std::string>& args, const std::string& input = "") {
+  return run_cli_with(args, input, Stdin{});
 }
 
 /// Every line of `text` (each terminated by '\n').

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// `ergohand metrics`: reads a recorded motion as CSV and reports every metric of
-/// motion_metrics.hpp as one JSON object (../shared/CLI.md, docs/cli.md, docs/metrics.md).
+/// motion_metrics.hpp as one JSON object (docs/cli.md, "ergohand metrics"; docs/metrics.md).
 ///
 /// CSV: header `t,q1_deg,...,q8_deg`, optionally followed by `dq1_deg_s,...,dq8_deg_s`, then
 /// one sample per line. Every error names its line (`line 7`) or option (`--filter`).
@@ -10,14 +10,17 @@
 #include <ergohand/impairment.hpp>
 #include <ergohand/motion_metrics.hpp>
 #include <ergohand/types.hpp>
-#include "json_io.hpp"
+#include "../failure.hpp"
+#include "../help.hpp"
+#include "../io.hpp"
+#include "../json/write.hpp"
+#include "requests.hpp"
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <iostream>
-#include <iterator>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -67,8 +70,8 @@ namespace metrics_detail {
                                     int hi) {
   const std::optional<double> v = to_number(text);
   if (!v || *v != std::floor(*v) || *v < lo || *v > hi)
-    throw Error(field, "'" + text + "' is not a whole number in [" + std::to_string(lo) + ", " +
-                           std::to_string(hi) + "]");
+    throw Failure(field, quote(text) + " is not a whole number in [" + std::to_string(lo) + ", " +
+                             std::to_string(hi) + "]");
   return static_cast<int>(*v);
 }
 
@@ -81,7 +84,8 @@ namespace metrics_detail {
     f.kind = FilterKind::Butterworth;
     const std::optional<double> hz = to_number(p[1]);
     if (!hz || *hz <= 0)
-      throw Error("--filter", "butterworth cut-off '" + p[1] + "' is not a positive number [Hz]");
+      throw Failure("--filter",
+                    "butterworth cut-off " + quote(p[1]) + " is not a positive number [Hz]");
     f.cutoff_hz = *hz;
     if (p.size() == 3) f.butterworth_order = to_integer(p[2], "--filter", 1, kMaxButterworthOrder);
     return f;
@@ -92,7 +96,7 @@ namespace metrics_detail {
     f.order = to_integer(p[2], "--filter", 0, 100000);
     return f;
   }
-  throw Error("--filter", "'" + text + "': expected none, butterworth:HZ or savgol:WINDOW:ORDER");
+  throw Failure("--filter", quote(text) + ": expected none, butterworth:HZ or savgol:WINDOW:ORDER");
 }
 
 /// A preset name or 8 comma-separated weights in [0, 1].
@@ -102,16 +106,16 @@ namespace metrics_detail {
   if (text == "elbow_blocked") return impairment_elbow_blocked();
   const std::vector<std::string> p = split(text, ',');
   if (p.size() != static_cast<std::size_t>(kNumJoints))
-    throw Error("--impairment", "'" + text +
-                                    "': expected none, wrist_blocked, elbow_blocked or 8 "
-                                    "comma-separated weights in [0, 1]");
+    throw Failure("--impairment", quote(text) +
+                                      ": expected none, wrist_blocked, elbow_blocked or 8 "
+                                      "comma-separated weights in [0, 1]");
   JointVectord w;
   for (int i = 0; i < kNumJoints; ++i) {
     const std::optional<double> v = to_number(p[static_cast<std::size_t>(i)]);
     if (!v || *v < 0 || *v > 1)
-      throw Error("--impairment", "weight " + std::to_string(i + 1) + " (" + joint_name(i) + ") '" +
-                                      p[static_cast<std::size_t>(i)] +
-                                      "' is not a number in [0, 1]");
+      throw Failure("--impairment", "weight " + std::to_string(i + 1) + " (" + joint_name(i) +
+                                        ") " + quote(p[static_cast<std::size_t>(i)]) +
+                                        " is not a number in [0, 1]");
     w(i) = *v;
   }
   return make_impairment(w);
@@ -122,13 +126,14 @@ namespace metrics_detail {
                                                    const std::string& field) {
   const std::vector<std::string> p = split(text, ',');
   if (p.size() != static_cast<std::size_t>(kNumJoints))
-    throw Error(field, "expected 8 comma-separated angles [deg], got " + std::to_string(p.size()));
+    throw Failure(field,
+                  "expected 8 comma-separated angles [deg], got " + std::to_string(p.size()));
   JointVectord q;
   for (int i = 0; i < kNumJoints; ++i) {
     const std::optional<double> v = to_number(p[static_cast<std::size_t>(i)]);
     if (!v)
-      throw Error(field, "angle " + std::to_string(i + 1) + " (" + joint_name(i) + ") '" +
-                             p[static_cast<std::size_t>(i)] + "' is not a finite number");
+      throw Failure(field, "angle " + std::to_string(i + 1) + " (" + joint_name(i) + ") " +
+                               quote(p[static_cast<std::size_t>(i)]) + " is not a finite number");
     q(i) = deg_to_rad(*v);
   }
   return q;
@@ -144,48 +149,6 @@ namespace metrics_detail {
 }
 
 }  // namespace metrics_detail
-
-/// @throws Error naming the option
-[[nodiscard]] inline MetricsCommand parse_metrics_command(const std::vector<std::string>& args) {
-  MetricsCommand c;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      c.help = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0) throw Error("command", "unexpected argument '" + a + "'");
-    const std::size_t eq = a.find('=');
-    const std::string name = a.substr(0, eq);
-    const bool known = name == "--input" || name == "--output" || name == "--impairment" ||
-                       name == "--q-nominal-deg" || name == "--end-time" || name == "--filter";
-    if (!known)
-      throw Error(name, name == "--batch" ? "not supported by metrics (one recording per run)"
-                                          : "unknown option (see ergohand metrics --help)");
-    std::string value;
-    if (eq != std::string::npos)
-      value = a.substr(eq + 1);
-    else if (i + 1 < args.size())
-      value = args[++i];
-    if (value.empty()) throw Error(name, "needs a value");
-    if (name == "--input") {
-      c.input = value;
-    } else if (name == "--output") {
-      c.output = value;
-    } else if (name == "--impairment") {
-      c.options.impairment = metrics_detail::parse_impairment(value);
-    } else if (name == "--q-nominal-deg") {
-      c.options.q_nominal = metrics_detail::parse_joints_deg(value, name);
-    } else if (name == "--end-time") {
-      const std::optional<double> v = metrics_detail::to_number(value);
-      if (!v) throw Error(name, "'" + value + "' is not a finite number [s]");
-      c.options.end_time = *v;
-    } else {
-      c.options.filter = metrics_detail::parse_filter(value);
-    }
-  }
-  return c;
-}
 
 /// A recording read from CSV, in SI units, with the input line of every sample.
 struct CsvRecording {
@@ -214,33 +177,32 @@ struct CsvRecording {
         std::string expected;
         for (const std::string& w : metrics_detail::expected_columns(false)) expected += w + ",";
         expected.pop_back();
-        throw Error("header", "line " + std::to_string(line_no) + ": expected '" + expected +
-                                  "', optionally followed by 'dq1_deg_s,...,dq8_deg_s'");
+        throw Failure("header", "line " + std::to_string(line_no) + ": expected '" + expected +
+                                    "', optionally followed by 'dq1_deg_s,...,dq8_deg_s'");
       }
       columns = cells.size();
       continue;
     }
     const std::string where = "line " + std::to_string(line_no);
     if (cells.size() != columns)
-      throw Error(where, "has " + std::to_string(cells.size()) + " columns, the header has " +
-                             std::to_string(columns));
+      throw Failure(where, "has " + std::to_string(cells.size()) + " columns, the header has " +
+                               std::to_string(columns));
     const std::vector<std::string> names = metrics_detail::expected_columns(velocity);
     for (std::size_t c = 0; c < columns; ++c) {
       const std::optional<double> v = metrics_detail::to_number(cells[c]);
-      if (!v) throw Error(where, names[c] + ": '" + cells[c] + "' is not a finite number");
+      if (!v) throw Failure(where, names[c] + ": " + quote(cells[c]) + " is not a finite number");
       if (c == 0 && samples > 0 && !(*v > values[(samples - 1) * columns])) {
         std::ostringstream os;
         os << "t: " << *v << " s does not come after the previous sample ("
            << values[(samples - 1) * columns] << " s); times must strictly increase";
-        throw Error(where, os.str());
+        throw Failure(where, os.str());
       }
       values.push_back(*v);
     }
     r.lines.push_back(line_no);
     ++samples;
   }
-  if (in.bad()) throw std::runtime_error("cannot read the input");
-  if (columns == 0) throw Error("input", "empty: expected the CSV header 't,q1_deg,...,q8_deg'");
+  if (columns == 0) throw Failure("input", "empty: expected the CSV header 't,q1_deg,...,q8_deg'");
   const Eigen::Index n = static_cast<Eigen::Index>(samples);
   r.t.resize(n);
   r.q.resize(n, kNumJoints);
@@ -262,7 +224,7 @@ struct CsvRecording {
         os << "t: non-uniform sampling, " << r.t(k) << " s is " << off
            << " sample periods off the uniform grid of period " << dt
            << " s; resample the recording or fill the gaps";
-        throw Error("line " + std::to_string(r.lines[static_cast<std::size_t>(k)]), os.str());
+        throw Failure("line " + std::to_string(r.lines[static_cast<std::size_t>(k)]), os.str());
       }
     }
   }
@@ -286,38 +248,66 @@ struct CsvRecording {
   return j;
 }
 
+/// Largest recording read [bytes].
+inline constexpr std::size_t kMaxRecordingBytes = std::size_t{256} << 20;
+
 /// Runs the command. @return the exit code (0)
-/// @throws Error for invalid input (exit 2); std::runtime_error when reading or writing fails
+/// @throws Failure for invalid input (exit 2), or when the output cannot be written (exit 1)
 inline int run_metrics(const MetricsCommand& c) {
-  CsvRecording r;
-  if (c.input.empty()) {
-    r = read_metrics_csv(std::cin, c.options.uniform_tolerance);
-  } else {
-    std::ifstream file(c.input, std::ios::binary);
-    if (!file) throw Error("--input", "cannot open '" + c.input + "'");
-    r = read_metrics_csv(file, c.options.uniform_tolerance);
-  }
+  Input in(c.input);
+  std::istringstream text(in.read_all(kMaxRecordingBytes));
+  const CsvRecording r = read_metrics_csv(text, c.options.uniform_tolerance);
   MotionMetrics<double> m;
   try {
     m = compute_motion_metrics<double>(r.t, r.q, r.qdot, c.options);
   } catch (const Error& e) {
     // Library fields that are command-line options here.
-    if (e.field() == "end_time") throw Error("--end-time", e.reason());
-    if (e.field() == "filter") throw Error("--filter", e.reason());
-    throw;
+    if (e.field() == "end_time") throw Failure("--end-time", e.reason());
+    if (e.field() == "filter") throw Failure("--filter", e.reason());
+    throw as_failure(e);
   }
-  const std::string text =
-      metrics_to_json(m).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
-  if (c.output.empty()) {
-    std::cout << text << std::flush;
-    if (!std::cout) throw std::runtime_error("cannot write to stdout");
-  } else {
-    std::ofstream out(c.output, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("--output", "cannot open '" + c.output + "' for writing");
-    out << text << std::flush;
-    if (!out) throw std::runtime_error("cannot write to '" + c.output + "'");
-  }
-  return 0;
+  if (!Output(c.output).write_line(metrics_to_json(m))) throw stopped("the answer was dropped");
+  return kExitOk;
+}
+
+/// Registers `ergohand metrics`.
+inline void register_metrics(CLI::App& app, Runner& runner) {
+  CLI::App* command = app.add_subcommand("metrics");
+  command->set_help_flag();
+  command->allow_extras();
+  auto c = std::make_shared<MetricsCommand>();
+  auto text = std::make_shared<std::array<std::string, 4>>();  // the typed options, as given
+  auto batch = std::make_shared<bool>(false);
+  command->add_option("--input", c->input);
+  command->add_option("--output", c->output);
+  command->add_option("--impairment", (*text)[0]);
+  command->add_option("--q-nominal-deg", (*text)[1]);
+  command->add_option("--end-time", (*text)[2]);
+  command->add_option("--filter", (*text)[3]);
+  command->add_flag("--batch", *batch);
+  command->add_flag("-h,--help", c->help);
+  command->callback([command, c, text, batch, &runner] {
+    runner = [command, c, text, batch]() -> int {
+      reject_extras(*command);
+      if (*batch) throw Failure("--batch", "not supported by metrics (one recording per run)");
+      if (c->help) {
+        Output(std::string()).write_text(metrics_help());
+        return kExitOk;
+      }
+      // In the order of the command line's documentation; each names its option.
+      if (command->count("--impairment"))
+        c->options.impairment = metrics_detail::parse_impairment((*text)[0]);
+      if (command->count("--q-nominal-deg"))
+        c->options.q_nominal = metrics_detail::parse_joints_deg((*text)[1], "--q-nominal-deg");
+      if (command->count("--end-time")) {
+        const std::optional<double> v = metrics_detail::to_number((*text)[2]);
+        if (!v) throw Failure("--end-time", quote((*text)[2]) + " is not a finite number [s]");
+        c->options.end_time = *v;
+      }
+      if (command->count("--filter")) c->options.filter = metrics_detail::parse_filter((*text)[3]);
+      return run_metrics(*c);
+    };
+  });
 }
 
 }  // namespace ergohand::cli

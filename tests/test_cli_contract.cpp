@@ -1,0 +1,361 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The rules of docs/cli.md that every command shares, against the built binary: a table of bad
+// inputs (one row per case, every command), read errors, request size, duplicate keys,
+// quoting, plausibility ranges, whole answer lines under SIGTERM, determinism, and the
+// documented `status` / `path` values against --help and the library.
+#include <ergohand/ergohand.hpp>
+#include "helpers/cli_runner.hpp"
+
+#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <nlohmann/json.hpp>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifndef ERGOHAND_SOURCE_DIR
+#error "ERGOHAND_SOURCE_DIR must name the source tree (for docs/cli.md)"
+#endif
+
+namespace {
+
+using nlohmann::json;
+using namespace ergohand::test;
+
+json fk_request() {
+  return json::parse(R"({"subject": {"stature_m": 1.83}, "q_deg": [0, 0, 0, 0, 90, 0, 0, 0]})");
+}
+
+json solve_request() {
+  return json::parse(R"({
+    "subject": {"stature_m": 1.83},
+    "impairment": {"preset": "wrist_blocked"},
+    "q_measured_deg": [5, 10, 30, 0, 60, 0, 10, -5],
+    "task": {"region": {"box_min": [0.2, -0.6, 0.0], "box_max": [0.8, 0.2, 0.6]},
+             "equality": {"axis": "y", "value": -0.20}}})");
+}
+
+json plan_request() {
+  return json::parse(R"({"start": {"position": [0.3, 0.0, 0.5], "quaternion_wxyz": [0, 1, 0, 0]},
+    "target": {"position": [0.6, 0.2, 0.3], "quaternion_wxyz": [0, 0.8, 0.6, 0]}})");
+}
+
+/// `base` with the value at the JSON pointer `pointer` replaced.
+json with(json base, const char* pointer, json value) {
+  base[json::json_pointer(pointer)] = std::move(value);
+  return base;
+}
+
+json vector_subject(double scale) {
+  return {{"shoulder_from_l5", {0.0, -0.19 * scale, 0.47 * scale}},
+          {"elbow_from_shoulder", {0.0, 0.0, -0.31}},
+          {"wrist_from_elbow", {0.0, 0.0, -0.26}}};
+}
+
+const char* const kCsvHeader = "t,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,q7_deg,q8_deg\n";
+
+/// One rejected run: exit code, nothing on stdout, one stderr line "error: <field>: ..." of at
+/// most 1000 bytes before its newline.
+void require_error(const Run& r, int exit_code, const std::string& field) {
+  INFO("stdout: " << r.out.substr(0, 300) << "\nstderr: " << r.err.substr(0, 300));
+  CHECK(r.exit_code == exit_code);
+  CHECK(r.out.empty());
+  const std::vector<std::string> lines = lines_of(r.err);
+  REQUIRE(lines.size() == 1);
+  CHECK(r.err.back() == '\n');
+  CHECK(lines[0].rfind("error: " + field + ": ", 0) == 0);
+  CHECK(lines[0].size() <= 1000);
+}
+
+/// The text of docs/cli.md.
+std::string cli_doc() {
+  std::ifstream in(std::string(ERGOHAND_SOURCE_DIR) + "/docs/cli.md");
+  REQUIRE(in);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+/// Every "quoted" word in `text`.
+std::set<std::string> quoted_words(const std::string& text) {
+  std::set<std::string> words;
+  const std::regex word("\"([a-z_]+)\"");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), word); it != std::sregex_iterator();
+       ++it)
+    words.insert((*it)[1]);
+  return words;
+}
+
+/// The part of `text` from the line starting with `start` (after leading blanks) to the next
+/// line that starts, after the same indentation, with `next` (or the end).
+std::string entry(const std::string& text, const std::string& start, const std::string& next) {
+  const std::size_t a = text.find(start);
+  REQUIRE(a != std::string::npos);
+  const std::size_t b = text.find(next, a + start.size());
+  return text.substr(a, b == std::string::npos ? std::string::npos : b - a);
+}
+
+}  // namespace
+
+TEST_CASE("contract: every command rejects bad input with its exit code and field",
+          "[cli][errors][contract]") {
+  struct Case {
+    const char* name;
+    std::vector<std::string> args;
+    std::string input;
+    int exit_code;
+    std::string field;
+  };
+  const std::string long_value(1 << 20, 'x');
+  const std::string oversized = std::string((16u << 20) + 16, ' ') + fk_request().dump();
+  const std::string dup_top = R"({"subject": {"stature_m": 1.8}, "q_deg": [0,0,0,0,0,0,0,0],
+                                  "q_deg": [0,0,0,0,0,0,0,0]})";
+  const std::string dup_nested =
+      R"({"subject": {"stature_m": 1.8, "stature_m": 1.7}, "q_deg": [0,0,0,0,0,0,0,0]})";
+  TempFile rec(std::string(kCsvHeader) + "0,0,0,0,0,90,0,0,0\n0.01,0,0,0,0,x,0,0,0\n");
+  const std::vector<Case> cases = {
+      // Command line, every command.
+      {"no command", {}, "", 2, "command"},
+      {"unknown command", {"inverse"}, "", 2, "command"},
+      {"fk unknown option", {"fk", "--frobnicate"}, "", 2, "--frobnicate"},
+      {"fk unexpected argument", {"fk", "extra"}, "", 2, "command"},
+      {"solve option without value", {"solve", "--input"}, "", 2, "--input"},
+      {"solve --output= empty", {"solve", "--output="}, "", 2, "--output"},
+      {"plan --csv with --batch", {"plan", "--csv", "--batch"}, plan_request().dump(), 2, "--csv"},
+      {"fk --csv", {"fk", "--csv"}, fk_request().dump(), 2, "--csv"},
+      {"metrics --batch", {"metrics", "--batch"}, "", 2, "--batch"},
+      {"metrics bad filter", {"metrics", "--filter", "median:5"}, "", 2, "--filter"},
+      {"mvnx without file", {"mvnx"}, "", 2, "file"},
+      {"mvnx bad side", {"mvnx", "a.mvnx", "--side", "up"}, "", 2, "--side"},
+      {"listen bad port", {"listen", "--port", "0"}, "", 2, "--port"},
+      {"listen unknown option", {"listen", "--bogus"}, "", 2, "--bogus"},
+      {"replay without file", {"replay"}, "", 2, "file"},
+      {"replay bad speed", {"replay", "x.mvnx", "--speed", "0"}, "", 2, "--speed"},
+      // Files that are directories.
+      {"fk --input DIR", {"fk", "--input", "/"}, "", 2, "--input"},
+      {"solve --batch --input DIR", {"solve", "--batch", "--input", "/"}, "", 2, "--input"},
+      {"plan --input DIR", {"plan", "--input", "/"}, "", 2, "--input"},
+      {"metrics --input DIR", {"metrics", "--input", "/"}, "", 2, "--input"},
+      {"mvnx DIR", {"mvnx", "/"}, "", 2, "file"},
+      // Malformed, oversized and duplicate-key requests.
+      {"fk malformed", {"fk"}, "{", 2, "input"},
+      {"fk oversized request", {"fk"}, oversized, 2, "input"},
+      {"fk duplicate key", {"fk"}, dup_top, 2, "q_deg"},
+      {"fk nested duplicate key", {"fk"}, dup_nested, 2, "subject.stature_m"},
+      {"solve 1e999", {"solve"}, R"({"alpha": 1e999})", 2, "alpha"},
+      {"plan duplicate key", {"plan"}, R"({"rate_hz": 1, "rate_hz": 2})", 2, "rate_hz"},
+      {"metrics bad cell", {"metrics", "--input", rec.path()}, "", 2, "line 3"},
+      // A long offending value is quoted, not echoed (the line stays under 1000 bytes).
+      {"fk long side", {"fk"}, with(fk_request(), "/side", long_value).dump(), 2, "side"},
+      {"solve long preset",
+       {"solve"},
+       with(solve_request(), "/impairment/preset", long_value).dump(),
+       2,
+       "impairment.preset"},
+      {"plan long preset",
+       {"plan"},
+       with(plan_request(), "/limits", {{"preset", long_value}}).dump(),
+       2,
+       "limits.preset"},
+      // (An argument is at most 128 KiB long on Linux.)
+      {"long option name",
+       {"fk", "--" + long_value.substr(0, 100000)},
+       "",
+       2,
+       "--" + long_value.substr(0, 98) + "..."},
+      // Plausibility ranges (docs/model.md §7, docs/cli.md): a 1000 km arm is not a person.
+      {"fk segment of 1e200 m",
+       {"fk"},
+       with(fk_request(), "/subject", vector_subject(1e200)).dump(),
+       2,
+       "subject.shoulder_from_l5"},
+      {"solve segment of 1e200 m",
+       {"solve"},
+       with(solve_request(), "/subject", vector_subject(1e200)).dump(),
+       2,
+       "subject.shoulder_from_l5"},
+      {"solve alpha 1e300", {"solve"}, with(solve_request(), "/alpha", 1e300).dump(), 2, "alpha"},
+      {"solve d_safe 1e9",
+       {"solve"},
+       with(solve_request(), "/task/d_safe", 1e9).dump(),
+       2,
+       "task.d_safe"},
+      {"solve max_time_s 0",
+       {"solve"},
+       with(solve_request(), "/solver", {{"max_time_s", 0}}).dump(),
+       2,
+       "solver.max_time_s"},
+      {"solve max_evaluations 0.5",
+       {"solve"},
+       with(solve_request(), "/solver", {{"max_evaluations", 0.5}}).dump(),
+       2,
+       "solver.max_evaluations"},
+      {"plan target 1e300 m away",
+       {"plan"},
+       with(plan_request(), "/target/position", {1e300, 0, 0}).dump(),
+       2,
+       "target.position"},
+      {"plan --csv target 1e300 m away",
+       {"plan", "--csv"},
+       with(plan_request(), "/target/position", {0, 1e300, 0}).dump(),
+       2,
+       "target.position"},
+  };
+  const std::size_t k = GENERATE_COPY(range(std::size_t{0}, cases.size()));
+  const Case& c = cases[k];
+  INFO("case " << k << ": " << c.name);
+  require_error(run_cli(c.args, c.input), c.exit_code, c.field);
+}
+
+TEST_CASE("contract: stdin that cannot be read is invalid input naming input",
+          "[cli][errors][contract]") {
+  SECTION("stdin a directory") {
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {"fk"}, {"solve", "--batch"}, {"plan"}, {"plan", "--csv"}, {"metrics"}}) {
+      INFO(args.front());
+      require_error(run_cli_with(args, "", Stdin{"/", false}), 2, "input");
+    }
+  }
+  SECTION("stdin closed") {
+    for (const std::vector<std::string>& args :
+         std::vector<std::vector<std::string>>{{"fk"}, {"solve", "--batch"}, {"metrics"}}) {
+      INFO(args.front());
+      require_error(run_cli_with(args, "", Stdin{"", true}), 2, "input");
+    }
+  }
+}
+
+TEST_CASE("contract: a batch answers an oversized or duplicate-key line in place",
+          "[cli][batch][contract]") {
+  const std::string good = fk_request().dump();
+  const std::string input = good + "\n" + std::string((16u << 20) + 1, ' ') + "\n" + good + "\n" +
+                            R"({"side": "left", "side": "right"})" + "\n" + good + "\n";
+  const Run r = run_cli({"fk", "--batch"}, input);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.empty());
+  const std::vector<std::string> lines = lines_of(r.out);
+  REQUIRE(lines.size() == 5);
+  for (std::size_t i : {0u, 2u, 4u}) CHECK(json::parse(lines[i]).contains("wrist"));
+  const json big = json::parse(lines[1]), dup = json::parse(lines[3]);
+  CHECK(big.at("status") == "invalid_input");
+  CHECK(big.at("field") == "input");
+  CHECK_THAT(big.at("error").get<std::string>(), Catch::Contains("16 MiB"));
+  CHECK(dup.at("field") == "side");
+  CHECK_THAT(dup.at("error").get<std::string>(), Catch::Contains("duplicate key 'side'"));
+}
+
+TEST_CASE("contract: SIGTERM never leaves half an answer on stdout", "[cli][signals][contract]") {
+  // 16 faces make each answer longer than a pipe's atomic 4096 bytes; a reader that pauses
+  // lets the pipe fill, so the tool is blocked inside an answer when SIGTERM arrives.
+  json request = solve_request();
+  json faces = {{1, 0, 0, 0.8},  {-1, 0, 0, -0.2}, {0, 1, 0, 0.2},
+                {0, -1, 0, 0.6}, {0, 0, 1, 0.6},   {0, 0, -1, 0.0}};
+  for (int i = 0; faces.size() < 16; ++i) faces.push_back({1, 1, 0, 1.5 + 0.1 * i});
+  request["task"]["region"] = {{"halfspaces", faces}};
+  std::string input;
+  for (int i = 0; i < 400; ++i) input += request.dump() + "\n";
+  TempFile in(input);
+
+  int pipe_fd[2];
+  REQUIRE(pipe(pipe_fd) == 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, in.path().c_str(), O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 1);
+  posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  std::vector<std::string> storage{ERGOHAND_CLI_PATH, "solve", "--batch"};
+  std::vector<char*> argv;
+  for (std::string& s : storage) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, ERGOHAND_CLI_PATH, &actions, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&actions);
+  close(pipe_fd[1]);
+
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // not reading: the pipe fills
+  REQUIRE(kill(pid, SIGTERM) == 0);
+  std::string out;
+  char buf[65536];
+  for (ssize_t n; (n = read(pipe_fd[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    REQUIRE(n > 0);
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  close(pipe_fd[0]);
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
+  REQUIRE(!out.empty());
+  CHECK(out.back() == '\n');
+  const std::vector<std::string> lines = lines_of(out);
+  CHECK(lines.size() < 400);  // stopped early
+  REQUIRE(lines.front().size() > 4096);
+  for (const std::string& line : lines) CHECK(json::parse(line).at("status") == "optimal");
+}
+
+TEST_CASE("contract: answers do not depend on the machine's load by default",
+          "[cli][solve][contract]") {
+  // Without a "solver" block the solve is bounded by evaluations only: the same request gives
+  // the same answer (but for the measured wall time), and max_time only when a budget is asked.
+  json a = json::parse(run_cli({"solve"}, solve_request().dump()).out);
+  json b = json::parse(run_cli({"solve"}, solve_request().dump()).out);
+  a.erase("solve_time_us");
+  b.erase("solve_time_us");
+  CHECK(a == b);
+  CHECK(a.at("status") == "optimal");
+  const Run tiny =
+      run_cli({"solve"}, with(solve_request(), "/solver", {{"max_time_s", 1e-9}}).dump());
+  REQUIRE(tiny.exit_code == 0);
+  CHECK(json::parse(tiny.out).at("status") == "max_time");
+}
+
+TEST_CASE("contract: no numeric answer field is null", "[cli][contract]") {
+  for (const auto& [command, request] : std::vector<std::pair<std::string, json>>{
+           {"fk", fk_request()}, {"solve", solve_request()}, {"plan", plan_request()}}) {
+    const Run r = run_cli({command}, request.dump());
+    INFO(command << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("null") == std::string::npos);
+  }
+}
+
+TEST_CASE("docs/cli.md lists the status and path values that --help and the library give",
+          "[cli][help][contract]") {
+  const std::string doc = cli_doc();
+  const std::string help = run_cli({"solve", "--help"}).out;
+  std::set<std::string> help_status = quoted_words(entry(help, "  status ", "  q_deg "));
+  help_status.erase("error");  // the fields of an invalid_input answer, not statuses
+  help_status.erase("field");
+  const std::set<std::string> help_path = quoted_words(entry(help, "  path ", "  constraints "));
+  const std::set<std::string> doc_status = quoted_words(entry(doc, "* `status`:", "\n* "));
+  const std::set<std::string> doc_path = quoted_words(entry(doc, "* `attempts` and `path`", "\n"));
+  std::set<std::string> lib_status, lib_path;
+  using ergohand::SolvePath;
+  using ergohand::Status;
+  for (Status s : {Status::Optimal, Status::Infeasible, Status::InvalidInput, Status::MaxTime,
+                   Status::MaxEvaluations, Status::SolverFailure})
+    lib_status.insert(ergohand::to_string(s));
+  // None is never answered: invalid input is an error.
+  for (SolvePath p : {SolvePath::Slsqp, SolvePath::Auglag, SolvePath::SlsqpRestart, SolvePath::Sqp,
+                      SolvePath::SqpRestart})
+    lib_path.insert(ergohand::to_string(p));
+  CHECK(help_status == lib_status);
+  CHECK(doc_status == lib_status);
+  CHECK(help_path == lib_path);
+  CHECK(doc_path == lib_path);
+  // Every command is implemented: nothing is documented as "rejected" or "planned".
+  CHECK(doc.find("not implemented") == std::string::npos);
+  CHECK(doc.find("Planned") == std::string::npos);
+}
