@@ -27,16 +27,26 @@ set(ERGOHAND_SANITIZE
 
 include(GNUInstallDirs)
 
+# Two targets: ergohand::ergohand (Eigen only: kinematics, costs, the problem, trajectories,
+# metrics, the solution types) and ergohand::optimizer (adds NLopt, for optimizer.hpp and the
+# umbrella ergohand.hpp). NLopt is required only to build this project's own tests, examples
+# and benchmarks; a consumer through add_subdirectory without NLopt gets the core target.
 # Debian 12: Eigen's config has no usable version check; NLopt may be found through the C or
 # the C++ config, exporting NLopt::nlopt or NLopt::nlopt_cxx. We use its C API either way.
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(NLopt REQUIRED CONFIG)
+if(ERGOHAND_BUILD_TESTS OR ERGOHAND_BUILD_EXAMPLES OR ERGOHAND_BUILD_BENCHMARKS)
+  find_package(NLopt REQUIRED CONFIG)
+else()
+  find_package(NLopt CONFIG QUIET)
+endif()
 if(TARGET NLopt::nlopt)
   set(ERGOHAND_NLOPT_TARGET NLopt::nlopt)
 elseif(TARGET NLopt::nlopt_cxx)
   set(ERGOHAND_NLOPT_TARGET NLopt::nlopt_cxx)
-else()
+elseif(NLopt_FOUND)
   message(FATAL_ERROR "NLopt was found but exports neither NLopt::nlopt nor NLopt::nlopt_cxx")
+else()
+  message(STATUS "ergohand: NLopt not found; only ergohand::ergohand (no optimizer) is available")
 endif()
 
 add_library(ergohand INTERFACE)
@@ -45,12 +55,19 @@ target_compile_features(ergohand INTERFACE cxx_std_17)
 target_include_directories(
   ergohand INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# Consumers may find either NLopt config too, so the installed target picks whichever exists.
-target_link_libraries(
-  ergohand
-  INTERFACE
-    Eigen3::Eigen $<BUILD_INTERFACE:${ERGOHAND_NLOPT_TARGET}>
-    $<INSTALL_INTERFACE:$<IF:$<TARGET_EXISTS:NLopt::nlopt>,NLopt::nlopt,NLopt::nlopt_cxx>>)
+target_link_libraries(ergohand INTERFACE Eigen3::Eigen)
+
+if(ERGOHAND_NLOPT_TARGET)
+  add_library(ergohand_optimizer INTERFACE)
+  add_library(ergohand::optimizer ALIAS ergohand_optimizer)
+  set_target_properties(ergohand_optimizer PROPERTIES EXPORT_NAME optimizer)
+  # Consumers may find either NLopt config too, so the installed target picks whichever exists.
+  target_link_libraries(
+    ergohand_optimizer
+    INTERFACE
+      ergohand $<BUILD_INTERFACE:${ERGOHAND_NLOPT_TARGET}>
+      $<INSTALL_INTERFACE:$<IF:$<TARGET_EXISTS:NLopt::nlopt>,NLopt::nlopt,NLopt::nlopt_cxx>>)
+endif()
 
 # Warnings and sanitizers for our own binaries only, never for consumers of the target.
 add_library(ergohand_dev_flags INTERFACE)
@@ -88,6 +105,16 @@ if(ERGOHAND_INSTALL)
     EXPORT ergohandTargets
     NAMESPACE ergohand::
     DESTINATION ${ERGOHAND_CMAKE_DIR})
+  # The optimizer target in its own export set: the config loads it (and looks for NLopt)
+  # only when it is wanted. Installed even when NLopt is absent here, so that the package
+  # has the same files everywhere; the config then finds NLopt on the consumer's side.
+  if(TARGET ergohand_optimizer)
+    install(TARGETS ergohand_optimizer EXPORT ergohandOptimizerTargets)
+    install(
+      EXPORT ergohandOptimizerTargets
+      NAMESPACE ergohand::
+      DESTINATION ${ERGOHAND_CMAKE_DIR})
+  endif()
   configure_package_config_file(cmake/ergohandConfig.cmake.in
                                 ${CMAKE_CURRENT_BINARY_DIR}/ergohandConfig.cmake
                                 INSTALL_DESTINATION ${ERGOHAND_CMAKE_DIR})

@@ -41,10 +41,13 @@ endforeach()
 # translation units (helpers/no_alloc.hpp first in each), so that they compile in parallel.
 target_sources(test_no_alloc PRIVATE test_no_alloc_fit.cpp test_no_alloc_motion.cpp)
 target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+# The optimiser's tests need NLopt: ergohand::optimizer; the others use the Eigen-only core.
+target_link_libraries(test_optimizer PRIVATE ergohand::optimizer)
+target_link_libraries(test_no_alloc PRIVATE ergohand::optimizer)
 
 # ODR: two translation units that both include the umbrella header link into one program.
 add_executable(test_odr test_odr_a.cpp test_odr_b.cpp)
-target_link_libraries(test_odr PRIVATE ergohand_test_main)
+target_link_libraries(test_odr PRIVATE ergohand_test_main ergohand::optimizer)
 catch_discover_tests(test_odr TEST_PREFIX "test_odr:" PROPERTIES LABELS structure)
 
 # Every public header compiles on its own: one generated translation unit per header. A
@@ -62,7 +65,7 @@ if(ERGOHAND_CHECK_HEADERS_ALONE)
     list(APPEND ERGOHAND_HEADER_TUS ${tu})
   endforeach()
   add_library(test_headers_alone OBJECT ${ERGOHAND_HEADER_TUS})
-  target_link_libraries(test_headers_alone PRIVATE ergohand::ergohand ergohand_dev_flags)
+  target_link_libraries(test_headers_alone PRIVATE ergohand::optimizer ergohand_dev_flags)
   add_test(NAME structure:headers_compile_alone
            COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target test_headers_alone)
   set_tests_properties(structure:headers_compile_alone PROPERTIES LABELS structure)
@@ -97,7 +100,8 @@ if(ERGOHAND_BUILD_EXAMPLES)
   set(ERGOHAND_XSENS_DATA_TESTS test_cli_stream test_cli_mvnx test_xsens_mvnx)
   foreach(name IN LISTS ERGOHAND_CLI_TESTS)
     add_executable(${name} ${name}.cpp)
-    target_link_libraries(${name} PRIVATE ergohand_test_main nlohmann_json::nlohmann_json)
+    target_link_libraries(${name} PRIVATE ergohand_test_main ergohand::optimizer
+                                          nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_cli>")
     add_dependencies(${name} ergohand_cli)
     set(properties LABELS cli)

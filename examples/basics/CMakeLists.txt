@@ -14,7 +14,7 @@ foreach(name IN LISTS ERGOHAND_BASICS)
     continue()
   endif()
   add_executable(ergohand_basics_${name} ${name}.cpp)
-  target_link_libraries(ergohand_basics_${name} PRIVATE ergohand::ergohand ergohand_dev_flags)
+  target_link_libraries(ergohand_basics_${name} PRIVATE ergohand::optimizer ergohand_dev_flags)
   set_target_properties(ergohand_basics_${name} PROPERTIES OUTPUT_NAME ${name})
 endforeach()
 target_compile_definitions(ergohand_basics_05_motion_metrics

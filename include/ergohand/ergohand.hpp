@@ -1,24 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
-/// Umbrella header: everything ergohand offers. Include single headers to keep builds lean;
-/// only optimizer.hpp needs NLopt.
+/// Umbrella header: everything ergohand offers, the optimiser included, so it needs NLopt
+/// (link ergohand::optimizer). Without NLopt include core.hpp and link ergohand::ergohand.
+/// Include single headers to keep builds lean.
 #pragma once
 
-#include <ergohand/anthropometry.hpp>
-#include <ergohand/arm_model.hpp>
-#include <ergohand/bspline.hpp>
-#include <ergohand/costs.hpp>
-#include <ergohand/dh_chain.hpp>
-#include <ergohand/filters.hpp>
-#include <ergohand/impairment.hpp>
-#include <ergohand/metrics.hpp>
-#include <ergohand/motion_metrics.hpp>
+#include <ergohand/core.hpp>
 #include <ergohand/optimizer.hpp>
-#include <ergohand/posture_fit.hpp>
-#include <ergohand/problem.hpp>
-#include <ergohand/range_of_motion.hpp>
-#include <ergohand/smoothness.hpp>
-#include <ergohand/task.hpp>
-#include <ergohand/trajectory.hpp>
-#include <ergohand/types.hpp>
-#include <ergohand/version.hpp>
