@@ -5,6 +5,7 @@
 /// prescribed velocity and acceleration at both ends (docs/trajectory.md §1).
 #pragma once
 
+#include <ergohand/detail/assert.hpp>
 #include <ergohand/types.hpp>
 
 #include <Eigen/Core>
@@ -174,17 +175,25 @@ class BSpline {
   [[nodiscard]] int num_control_points() const noexcept { return num_; }
   [[nodiscard]] Scalar u_min() const noexcept { return knots_[Degree]; }
   [[nodiscard]] Scalar u_max() const noexcept { return knots_[num_]; }
-  [[nodiscard]] Scalar knot(int i) const noexcept { return knots_[i]; }
+  /// Knot i, 0 ≤ i < num_knots().
+  [[nodiscard]] Scalar knot(int i) const noexcept {
+    ERGOHAND_ASSERT(i >= 0 && i < num_knots(), "knot index out of range");
+    return knots_[i];
+  }
   [[nodiscard]] int num_knots() const noexcept { return num_ + Degree + 1; }
   [[nodiscard]] auto control_points() const noexcept { return ctrl_.leftCols(num_); }
 
   /// Point and derivatives `out[k] = d^k c/du^k (u)`, k = 0…order (order ≤ 3), by de Boor's
   /// recurrence on the basis derivatives (Piegl & Tiller A2.3). u outside [u_min, u_max] is
-  /// clamped to the range. Real-time: yes.
+  /// clamped to the range; order outside 0…3 is clamped too.
+  /// @param out order + 1 points (at least 1), written
+  /// Real-time: yes.
   void evaluate(Scalar u, int order, Point* out) const noexcept {
+    ERGOHAND_ASSERT(out != nullptr, "evaluate: out is null");
     order = std::clamp(order, 0, kMaxOrder);
     u = std::clamp(u, u_min(), u_max());
     const int span = find_span(u);
+    ERGOHAND_ASSERT(span >= Degree && span < num_, "evaluate: knot span out of range");
     std::array<std::array<Scalar, Degree + 1>, kMaxOrder + 1> ders{};
     basis_derivatives(span, u, order, ders);
     for (int k = 0; k <= order; ++k) {

@@ -9,6 +9,7 @@
 /// allocate nothing: the only scratch they need is passed in, sized by `scratch_size`.
 #pragma once
 
+#include <ergohand/detail/assert.hpp>
 #include <ergohand/detail/finite_difference.hpp>
 #include <ergohand/detail/type_traits.hpp>
 #include <ergohand/types.hpp>
@@ -209,6 +210,9 @@ template <typename Scalar>
 void apply(const ZeroPhaseButterworth<Scalar>& f, const ConstSamplesRef<Scalar>& x,
            SamplesRef<Scalar> y, SamplesRef<Scalar> scratch) noexcept {
   const Eigen::Index n = x.size();
+  ERGOHAND_ASSERT(n >= f.min_samples(), "apply: fewer samples than f.min_samples()");
+  ERGOHAND_ASSERT(y.size() == n, "apply: y.size() != x.size()");
+  ERGOHAND_ASSERT(scratch.size() >= f.scratch_size(n), "apply: scratch too small");
   const Eigen::Index p = f.pad;
   const Eigen::Index m = n + 2 * p;
   for (Eigen::Index j = 0; j < p; ++j) {
@@ -299,6 +303,8 @@ class SavitzkyGolay {
   void apply(const ConstSamplesRef<Scalar>& x, Scalar dt, SamplesRef<Scalar> y) const noexcept {
     using std::pow;
     const Eigen::Index n = x.size();
+    ERGOHAND_ASSERT(n >= window_, "SavitzkyGolay::apply: fewer samples than window()");
+    ERGOHAND_ASSERT(y.size() == n, "SavitzkyGolay::apply: y.size() != x.size()");
     const Eigen::Index w = window_;
     const Eigen::Index half = window_ / 2;
     const Scalar inv = Scalar(1) / pow(dt, derivative_);
@@ -334,6 +340,10 @@ template <typename Scalar>
 void differentiate(const ConstSamplesRef<Scalar>& t, const ConstSamplesRef<Scalar>& x, int m,
                    SamplesRef<Scalar> y) noexcept {
   const int n = static_cast<int>(x.size());
+  ERGOHAND_ASSERT(m >= 1 && m <= 3, "differentiate: derivative order outside 1..3");
+  ERGOHAND_ASSERT(t.size() == x.size() && y.size() == x.size(),
+                  "differentiate: t, x and y differ in size");
+  ERGOHAND_ASSERT(n >= m + 2, "differentiate: fewer than m + 2 samples");
   std::array<Scalar, detail::kMaxStencil> c{};
   for (int k = 0; k < n; ++k) {
     const detail::Stencil s = detail::stencil_for(k, n, m);

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <ergohand/costs.hpp>
+#include <ergohand/detail/assert.hpp>
 #include <ergohand/detail/type_traits.hpp>
 #include <ergohand/filters.hpp>
 #include <ergohand/impairment.hpp>
@@ -67,6 +68,7 @@ template <typename Scalar>
 /// @pre t.size() ≥ 2. Real-time: yes.
 template <typename Scalar>
 [[nodiscard]] Scalar uniform_period(const ConstSamplesRef<Scalar>& t) noexcept {
+  ERGOHAND_ASSERT(t.size() >= 2, "uniform_period: fewer than 2 samples");
   return (t(t.size() - 1) - t(0)) / Scalar(t.size() - 1);
 }
 
@@ -100,6 +102,7 @@ template <typename Scalar>
 void compensation_cost_series(const Impairment<Scalar>& W, const ConstJointSamplesRef<Scalar>& q,
                               const JointVector<Scalar>& q_nominal,
                               SamplesRef<Scalar> psi) noexcept {
+  ERGOHAND_ASSERT(psi.size() == q.rows(), "compensation_cost_series: psi.size() != q.rows()");
   for (Eigen::Index k = 0; k < q.rows(); ++k) {
     const JointVector<Scalar> qk = q.row(k).transpose();
     psi(k) = compensation_cost(W, qk, q_nominal);
@@ -122,6 +125,8 @@ template <typename Scalar>
                                                               Eigen::Index first,
                                                               Eigen::Index last) noexcept {
   CostSummary<Scalar> s;
+  ERGOHAND_ASSERT(0 <= first && first <= last && last < q.rows(),
+                  "summarize_compensation_cost: first..last outside the samples");
   for (Eigen::Index k = first; k <= last; ++k) {
     const JointVector<Scalar> qk = q.row(k).transpose();
     const Scalar psi = compensation_cost(W, qk, q_nominal);
@@ -168,6 +173,7 @@ template <typename Scalar>
 /// Joint-space speed s[k] = ‖q̇[k]‖ [rad/s]. @pre speed.size() == qdot.rows(). Real-time: yes.
 template <typename Scalar>
 void joint_speed(const ConstJointSamplesRef<Scalar>& qdot, SamplesRef<Scalar> speed) noexcept {
+  ERGOHAND_ASSERT(speed.size() == qdot.rows(), "joint_speed: speed.size() != qdot.rows()");
   for (Eigen::Index k = 0; k < qdot.rows(); ++k) speed(k) = qdot.row(k).norm();
 }
 
@@ -237,6 +243,8 @@ template <typename Scalar>
                                          SamplesRef<Scalar> scratch) noexcept {
   using std::abs;
   Onset<Scalar> o;
+  ERGOHAND_ASSERT(0 <= last && last < speed.size(), "detect_onset: last outside the samples");
+  ERGOHAND_ASSERT(scratch.size() >= last + 1, "detect_onset: scratch too small");
   speed.head(last + 1).maxCoeff(&o.peak_index);
   o.peak_speed = speed(o.peak_index);
   o.moved = o.peak_speed > options.min_peak_speed;
@@ -278,6 +286,8 @@ template <typename Scalar>
                                              const ConstJointSamplesRef<Scalar>& q,
                                              Eigen::Index first, Eigen::Index last) noexcept {
   JointVector<Scalar> select;
+  ERGOHAND_ASSERT(0 <= first && first <= last && last < q.rows(),
+                  "blocked_joint_excursion: first..last outside the samples");
   for (int i = 0; i < kNumJoints; ++i) select(i) = W.blocked(i) ? Scalar(1) : Scalar(0);
   Scalar worst = Scalar(0);
   for (Eigen::Index k = first; k <= last; ++k) {
@@ -307,6 +317,9 @@ template <typename Scalar>
                                                  const ConstJointSamplesRef<Scalar>& jerk,
                                                  Eigen::Index first, Eigen::Index last) noexcept {
   JerkIntegral<Scalar> J;
+  ERGOHAND_ASSERT(0 <= first && first < last && last < t.size(),
+                  "jerk_integral: first..last outside the samples");
+  ERGOHAND_ASSERT(jerk.rows() == t.size(), "jerk_integral: jerk.rows() != t.size()");
   for (Eigen::Index k = first; k <= last; ++k) {
     const Scalar lo = t(std::max(first, k - 1));
     const Scalar hi = t(std::min(last, k + 1));

@@ -7,6 +7,7 @@
 /// both to one segmented movement (the approach phase), on a uniformly sampled speed.
 #pragma once
 
+#include <ergohand/detail/assert.hpp>
 #include <ergohand/detail/fft.hpp>
 #include <ergohand/detail/type_traits.hpp>
 #include <ergohand/filters.hpp>
@@ -71,6 +72,8 @@ template <typename Scalar>
   using std::sqrt;
   const Eigen::Index n = speed.size();
   const Eigen::Index nfft = sparc_fft_size(n, options.padding_level);
+  ERGOHAND_ASSERT(n >= 2, "sparc: fewer than 2 samples");
+  ERGOHAND_ASSERT(scratch.size() >= nfft, "sparc: scratch smaller than sparc_fft_size()");
   std::complex<Scalar>* X = scratch.data();
   for (Eigen::Index k = 0; k < nfft; ++k) X[k] = k < n ? speed(k) : Scalar(0);
   detail::fft_in_place(X, static_cast<std::size_t>(nfft));
@@ -123,6 +126,7 @@ template <typename Scalar>
 [[nodiscard]] Scalar dimensionless_jerk(const ConstSamplesRef<Scalar>& speed,
                                         Scalar sample_rate_hz) noexcept {
   const Eigen::Index n = speed.size();
+  ERGOHAND_ASSERT(n >= 3, "dimensionless_jerk: fewer than 3 samples");
   const Scalar dt = Scalar(1) / sample_rate_hz;
   const Scalar peak = speed.cwiseAbs().maxCoeff();
   if (!(peak > Scalar(0))) return std::numeric_limits<Scalar>::quiet_NaN();

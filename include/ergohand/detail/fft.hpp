@@ -4,6 +4,8 @@
 /// API takes the buffer it works in from the caller, so nothing here allocates.
 #pragma once
 
+#include <ergohand/detail/assert.hpp>
+
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -28,6 +30,7 @@ namespace ergohand::detail {
 /// Real-time: yes (no allocation; O(n log n)).
 template <typename Scalar>
 void fft_in_place(std::complex<Scalar>* x, std::size_t n) noexcept {
+  ERGOHAND_ASSERT(is_power_of_two(n), "fft_in_place: n is not a power of two");
   using std::cos;
   using std::sin;
   // Bit-reversal permutation.

@@ -4,9 +4,9 @@
 /// double it is an inline kernel for the angles a joint chain sees (|θ| ≤ 2^20, i.e. any
 /// physical angle): a two-constant Cody–Waite reduction by π/2 and the minimax polynomials
 /// of fdlibm's __kernel_sin/__kernel_cos on [−π/4, π/4]. It agrees with glibc's sin/cos
-/// within 2 ulp of 1 (tests/test_sincos.cpp pins the error) and is about 3× faster than two
-/// libm calls, which dominate FK otherwise; the array form runs two angles per vector
-/// register. Larger arguments, NaN and other scalar types fall back to std::sin/std::cos.
+/// within 2 ulp of 1 (tests/test_sincos.cpp pins the error; timings in docs/model.md §6); the
+/// array form runs two angles per vector register. Larger arguments, NaN and other scalar types
+/// fall back to std::sin/std::cos.
 #pragma once
 
 #include <array>
