@@ -44,6 +44,11 @@ target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 # The optimiser's tests need NLopt: ergohand::optimizer; the others use the Eigen-only core.
 target_link_libraries(test_optimizer PRIVATE ergohand::optimizer)
 target_link_libraries(test_no_alloc PRIVATE ergohand::optimizer)
+# ERGOHAND_ASSERT's death tests: asserts on in every build type, in this executable only.
+add_executable(test_asserts test_asserts.cpp)
+target_link_libraries(test_asserts PRIVATE ergohand_test_main)
+target_compile_definitions(test_asserts PRIVATE ERGOHAND_ENABLE_ASSERTS)
+catch_discover_tests(test_asserts TEST_PREFIX "test_asserts:" PROPERTIES LABELS core)
 
 # ODR: two translation units that both include the umbrella header link into one program.
 add_executable(test_odr test_odr_a.cpp test_odr_b.cpp)

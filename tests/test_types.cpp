@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Tests of types.hpp: joint names, unit helpers, all_finite, Error and Validation.
+#include <ergohand/detail/assert.hpp>
 #include <ergohand/types.hpp>
 #include "helpers/approx.hpp"
 
@@ -162,4 +163,18 @@ TEST_CASE("Validation: ok, message and throw_if_invalid", "[types][error]") {
     CHECK_FALSE(v.ok());
     CHECK_THROWS_WITH(v.throw_if_invalid(), Contains("x: "));
   }
+}
+
+TEST_CASE("ERGOHAND_ASSERT is off under NDEBUG (Release) and on without it", "[types][asserts]") {
+  int evaluated = 0;
+#if defined(NDEBUG) && !defined(ERGOHAND_ENABLE_ASSERTS)
+  STATIC_REQUIRE(ERGOHAND_ASSERTS_ENABLED == 0);
+  // Neither evaluated nor checked: a false condition does not abort.
+  ERGOHAND_ASSERT((++evaluated, false), "never checked in Release");
+  CHECK(evaluated == 0);
+#else
+  STATIC_REQUIRE(ERGOHAND_ASSERTS_ENABLED == 1);
+  ERGOHAND_ASSERT((++evaluated, true), "checked without NDEBUG");
+  CHECK(evaluated == 1);
+#endif
 }
