@@ -88,7 +88,7 @@ struct SolverOptions {
   bool fallbacks{true};     ///< AUGLAG + LBFGS and further starts when nothing is feasible
   int restarts{4};          ///< further NLopt SLSQP starts among the fallbacks, ≥ 0
 
-  /// [s] largest accepted max_time_s (about 11.6 days): the deadline stays representable.
+  /// [s] largest accepted max_time_s: the deadline stays representable in steady_clock ticks.
   static constexpr double kMaxTimeS = 1e6;
 
   /// The defaults plus the cold AUGLAG attempt, for offline use (docs/optimisation.md §4).

@@ -118,7 +118,7 @@ class Sqp {
       // Numerical Optimization, 2nd ed., eq. 18.36) and, after a plain QP step, above every
       // multiplier of the nonlinear constraints. An elastic QP's multipliers measure its own
       // penalty on τ, not the problem's curvature: they are used neither here nor in the
-      // BFGS update (one such step used to inflate μ and B by 10⁵ and stall the run).
+      // BFGS update (why: docs/optimisation.md §2).
       if (tau_ > 0.0) {
         u_.head(me + mi).setZero();
       } else {
