@@ -350,3 +350,129 @@ TEST_CASE("listen and replay --help describe every option", "[cli][stream][help]
                            "type 02", "type 13", "frames", "datagrams", "Exit codes"})
     CHECK_THAT(replay.out, Catch::Contains(word));
 }
+
+TEST_CASE("listen: a stray datagram far from the stream does not stall it", "[cli][stream][data]") {
+  // docs/xsens.md, "Sample counters": a counter far outside the window around the stream's
+  // (ahead, behind, wrapped, or a restart) restarts the stream's state.
+  const std::string file = ergohand::test::xsens_data_file("test_mocap.mvnx");
+  if (file.empty()) return;
+  // Part 0 of a pose sample that is never finished, with the given sample counter.
+  const auto stray = [](std::uint32_t counter) {
+    xsens::Message m;
+    m.header.type = xsens::MessageType::PoseQuaternion;
+    m.header.sample_counter = counter;
+    m.poses.resize(xsens::kSegmentCount);
+    for (int s = 0; s < xsens::kSegmentCount; ++s)
+      m.poses[static_cast<std::size_t>(s)].segment_id = s + 1;
+    return xsens::encode_message(m, 400).front();
+  };
+  for (const std::uint32_t counter : {0x7FFFFFF0u, 1000u, 0xFFFFFF00u}) {
+    INFO("stray counter " << counter);
+    const std::uint16_t port = free_port();
+    auto listen = start_listen(port, {"--count", "112", "--timeout", "20"});
+    xsens::UdpSender("127.0.0.1", port).send(stray(counter));
+    const Run replay = run_cli({"replay", file, "--port", std::to_string(port), "--speed", "20"});
+    REQUIRE(replay.exit_code == 0);
+    const Run got = listen->wait();
+    INFO("listen stderr: " << got.err);
+    CHECK(got.exit_code == 0);
+    CHECK(lines_of(got.out).size() == 112);
+    CHECK_THAT(got.err, Catch::Contains("incomplete 1"));
+    CHECK_THAT(got.err, !Catch::Contains("stale"));
+  }
+}
+
+TEST_CASE("listen --output leaves an existing file alone until a line is written",
+          "[cli][stream][errors]") {
+  TempFile output("earlier contents\n");
+  xsens::UdpReceiver taken(0);
+  const Run r = run_cli({"listen", "--port", std::to_string(taken.port()), "--timeout", "1",
+                         "--output", output.path()});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::StartsWith("error: --port: cannot bind UDP port"));
+  CHECK(output.read() == "earlier contents\n");
+  // A timeout before any sample leaves it alone as well.
+  const Run quiet = run_cli({"listen", "--port", std::to_string(free_port()), "--timeout", "0.2",
+                             "--output", output.path()});
+  CHECK(quiet.exit_code == 1);
+  CHECK(output.read() == "earlier contents\n");
+  // An output that cannot be written is still refused before anything is received.
+  require_rejected(run_cli({"listen", "--port", std::to_string(free_port()), "--output", "/"}),
+                   "--output");
+}
+
+TEST_CASE("listen --bind receives on the given address only", "[cli][stream]") {
+  const std::uint16_t port = free_port();
+  auto listen = start_listen(port, {"--bind", "127.0.0.1", "--count", "2", "--timeout", "10"});
+  xsens::UdpSender tx("127.0.0.1", port);
+  for (const auto& d : synthetic_stream(2)) tx.send(d);
+  const Run r = listen->wait();
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(lines_of(r.out).size() == 2);
+  // Bound to 127.0.0.1 only: the port is still free on another local address.
+  CHECK_NOTHROW(xsens::UdpReceiver(port, "127.0.0.2"));
+  for (const char* bad : {"localhost", "256.0.0.1", "::1", "1.2.3", ""}) {
+    INFO(bad);
+    require_rejected(run_cli({"listen", "--bind", bad, "--timeout", "1"}), "--bind");
+  }
+  const Run named = run_cli({"listen", "--bind", "not-an-address"});
+  CHECK(named.err ==
+        "error: --bind: must be an IPv4 address such as 127.0.0.1 or 0.0.0.0, got "
+        "'not-an-address'\n");
+}
+
+TEST_CASE("replay: a slow replay stops at SIGTERM, also while it waits", "[cli][stream][data]") {
+  const std::string file = ergohand::test::xsens_data_file("test_mocap.mvnx");
+  if (file.empty()) return;
+  // The slowest --speed: 1000 times slower than recorded, seconds between two frames.
+  const int sig = GENERATE(SIGTERM, SIGINT);
+  xsens::UdpReceiver sink(0, "127.0.0.1");  // so that no send is refused
+  Background replay({"replay", file, "--port", std::to_string(sink.port()), "--speed", "0.001"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto sent = std::chrono::steady_clock::now();
+  REQUIRE(::kill(replay.pid(), sig) == 0);
+  const Run r = replay.wait();
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  INFO(r.err);
+  CHECK(took < 1.0);
+  CHECK(r.exit_code == 0);  // docs/cli.md: a stopped replay is a normal end
+  const json summary = json::parse(r.out);
+  CHECK(summary.at("frames").get<int>() >= 1);
+  CHECK(summary.at("frames").get<int>() < 112);
+}
+
+TEST_CASE("replay: --speed and frame times outside the documented ranges are rejected",
+          "[cli][stream][errors]") {
+  for (const char* speed : {"0.000001", "0.0009", "1e300", "inf"}) {
+    INFO(speed);
+    require_rejected(run_cli({"replay", "x.mvnx", "--speed", speed}), "--speed");
+  }
+  const Run r = run_cli({"replay", "x.mvnx", "--speed", "0.000001"});
+  CHECK(r.err == "error: --speed: must be a number in [0.001, 1000], got '0.000001'\n");
+}
+
+TEST_CASE("replay: a frame time the stream cannot carry is rejected, not overflowed",
+          "[cli][stream][errors][data]") {
+  const std::string file = ergohand::test::xsens_data_file("test_mocap.mvnx");
+  if (file.empty()) return;
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string doc = text.str();
+  // The last normal frame's time becomes 1e300 ms.
+  const std::size_t frame = doc.rfind("type=\"normal\"");
+  REQUIRE(frame != std::string::npos);
+  const std::size_t open = doc.rfind("<frame ", frame);
+  const std::size_t time = doc.find("time=\"", open);
+  REQUIRE(time < doc.find('>', open));
+  const std::size_t value = time + 6;
+  doc.replace(value, doc.find('"', value) - value, "1e300");
+  TempFile bad(doc);
+  const Run r = run_cli({"replay", bad.path(), "--port", std::to_string(free_port())});
+  CHECK(r.exit_code == 2);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::StartsWith("error: mvnx.subject.frames.frame["));
+  CHECK_THAT(r.err, Catch::Contains("]@time: must be in [0, 4294967295] ms"));
+}

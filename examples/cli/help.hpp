@@ -149,22 +149,24 @@ Response:
 [[nodiscard]] inline std::string listen_help() {
   return R"help(ergohand listen - receive the Xsens MVN real-time network stream
 
-Usage: ergohand listen [--port 9763] [--count N] [--timeout S] [--character ID]
-                       [--side right|left] [--output FILE]
+Usage: ergohand listen [--port 9763] [--bind 0.0.0.0] [--count N] [--timeout S]
+                       [--character ID] [--side right|left] [--output FILE]
 
-Binds UDP port --port on every interface and decodes the MVN network protocol (MVN Analyze or
-Animate, Network Streamer). Needs the "Position + Orientation (Quaternion)" pose datagrams
+Binds UDP port --port on the --bind address (every interface by default) and decodes the MVN
+network protocol (MVN Analyze or Animate, Network Streamer). Needs the "Position + Orientation (Quaternion)" pose datagrams
 (type 02) and the scale information (type 13, the T-pose that gives the segment vectors);
 poses that arrive before the first T-pose are counted and skipped. Samples split over several
 datagrams are reassembled, also out of order. Bad datagrams are rejected and counted by reason.
 
 Options:
   --port P         UDP port, 1..65535 (default 9763, MVN's default)
+  --bind A         IPv4 address to receive on, e.g. 127.0.0.1 for this machine only
+                   (default 0.0.0.0: every interface)
   --count N        stop after N samples, N >= 1 (default: run until --timeout or Ctrl-C)
   --timeout S      give up after S seconds (> 0) without a complete sample (default: wait)
   --character ID   character (avatar) to follow, 0..255 (default 0); others are filtered out
   --side           arm to map: "right" (default) or "left"
-  --output FILE    write the lines to FILE (default: stdout)
+  --output FILE    write the lines to FILE (default: stdout), opened with the first line
 
 Output, one JSON line per complete pose sample:
   {"sample": n, "t_ms": t, "q_deg": [8]}
@@ -196,12 +198,16 @@ listeners started late. MVNX v3 orientations are turned into the stream's (v4) s
 Options:
   --host H         receiver, IPv4 address or name (default 127.0.0.1)
   --port P         UDP port, 1..65535 (default 9763)
-  --speed S        playback rate in (0, 1000]: 2 plays twice as fast (default 1)
+  --speed S        playback rate in [0.001, 1000]: 2 plays twice as fast (default 1)
   --character ID   character ID written in every datagram, 0..255 (default 0)
 
-Output: one JSON line at the end,
+Normal frames need times in [0, 4294967295] ms that never decrease (the stream's time code).
+Ctrl-C (SIGINT) or SIGTERM stops the replay, also during a wait between frames.
+
+Output: one JSON line at the end (also after a stop: the frames sent so far),
   {"frames": n, "datagrams": d, "bytes": b, "duration_s": t}
-Exit codes: 0 success, 2 bad option or MVNX file ("error: <field>: <reason>"), 1 send failure.
+Exit codes: 0 success or stopped, 2 bad option or MVNX file ("error: <field>: <reason>"),
+1 send failure.
 )help";
 }
 
