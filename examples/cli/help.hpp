@@ -154,8 +154,8 @@ Usage: ergohand listen [--port 9763] [--bind 0.0.0.0] [--count N] [--timeout S]
 
 Binds UDP port --port on the --bind address (every interface by default) and decodes the MVN
 network protocol (MVN Analyze or Animate, Network Streamer). Needs the "Position + Orientation
-(Quaternion)" pose datagrams (type 02) and the scale information (type 13, the T-pose that gives the segment vectors);
-poses that arrive before the first T-pose are counted and skipped. Samples split over several
+(Quaternion)" pose datagrams (type 02) and the scale information (type 13, the T-pose that
+gives the segment vectors); poses that arrive before the first T-pose are counted and skipped. Samples split over several
 datagrams are reassembled, also out of order. Bad datagrams are rejected and counted by reason.
 
 Options:
