@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build    # toolchain
   libeigen3-dev libnlopt-cxx-dev        # the library's dependencies
   catch2 nlohmann-json3-dev             # tests and the ergohand CLI
+  libcli11-dev                          # the ergohand CLI's command line (header-only)
   libbenchmark-dev                      # benchmarks
   libpugixml-dev                        # Xsens MVNX reader (examples/xsens)
   clang libclang-rt-14-dev              # libFuzzer harnesses (scripts/fuzz.sh; the runtime)

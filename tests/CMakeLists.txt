@@ -86,7 +86,8 @@ endif()
 if(ERGOHAND_BUILD_EXAMPLES)
   find_package(nlohmann_json 3 REQUIRED CONFIG)
   # One executable per CLI command group; helpers/cli_runner.hpp spawns the binary.
-  set(ERGOHAND_CLI_TESTS test_cli test_cli_stream test_cli_mvnx test_cli_metrics test_cli_plan)
+  set(ERGOHAND_CLI_TESTS test_cli test_cli_stream test_cli_mvnx test_cli_metrics test_cli_plan
+                         test_cli_contract)
   # Real Xsens recordings, kept outside the repository for licence reasons. Tests that need
   # them include tests/helpers/xsens_data.hpp, which makes a test case without the data exit
   # with ERGOHAND_SKIP_RETURN_CODE: ctest reports it as skipped, not passed.
@@ -116,6 +117,8 @@ if(ERGOHAND_BUILD_EXAMPLES)
     endif()
     catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${properties})
   endforeach()
+  # The contract test compares docs/cli.md with --help.
+  target_compile_definitions(test_cli_contract PRIVATE ERGOHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # ergohand mvnx is checked against the library's own mapper; listen/replay use the adapter.
   target_link_libraries(test_cli_mvnx PRIVATE ergohand_xsens)
   target_link_libraries(test_cli_stream PRIVATE ergohand_xsens)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The `ergohand` command-line tool against its contract (../shared/CLI.md): the built binary
+// The `ergohand` command-line tool against its contract (docs/cli.md): the built binary
 // runs as a child process with temporary files for stdin, stdout and stderr.
 #include <ergohand/ergohand.hpp>
 #include "helpers/approx.hpp"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `ergohand metrics` against ../shared/CLI.md: a synthetic recording round trip compared with
+// `ergohand metrics` against docs/cli.md: a synthetic recording round trip compared with
 // the library's own compute_motion_metrics, every option, the exact field list, and the
 // error contract for bad CSV and bad options (exit 2, one line naming the field or line).
 #include <ergohand/motion_metrics.hpp>

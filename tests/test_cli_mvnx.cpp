@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `ergohand mvnx FILE` (examples/cli/mvnx.hpp) against ../shared/CLI.md. The recordings come
+// `ergohand mvnx FILE` (examples/cli/commands/mvnx.hpp) against docs/cli.md. The recordings come
 // from ERGOHAND_XSENS_DATA_DIR; without them the data cases are reported as skipped.
 #include "helpers/cli_runner.hpp"
 #include "helpers/xsens_data.hpp"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `ergohand plan` against ../shared/CLI.md: the first sample is the start, the last the target,
+// `ergohand plan` against docs/cli.md: the first sample is the start, the last the target,
 // the samples respect the limits, --csv, and bad input exits 2 with one line naming the field.
 #include "helpers/cli_runner.hpp"
 
