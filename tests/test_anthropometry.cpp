@@ -3,6 +3,7 @@
 #include <ergohand/anthropometry.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/errors.hpp"
+#include "helpers/fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -23,16 +24,8 @@ double tol() {
   return std::is_same<S, float>::value ? 1e-6 : 1e-14;
 }
 
-/// A valid right arm with non-trivial vectors (all three components non-zero).
-Anthropometryd measured_right_arm() {
-  Anthropometryd a;
-  a.shoulder_from_l5 = {0.031, -0.198, 0.452};
-  a.elbow_from_shoulder = {0.018, 0.012, -0.301};
-  a.wrist_from_elbow = {0.042, -0.027, -0.248};
-  a.hand_length = 0.19;
-  a.carrying_angle = deg_to_rad(12.0);
-  return a;
-}
+/// The shared measured right arm (helpers/fixtures.hpp) with a carrying angle of 12°.
+Anthropometryd measured_right_arm() { return test::measured_right_arm(deg_to_rad(12.0)); }
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <ergohand/costs.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/finite_difference.hpp"
+#include "helpers/fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -13,16 +14,9 @@
 using namespace ergohand;
 using ergohand::test::IsApprox;
 using ergohand::test::max_abs_diff;
+using ergohand::test::random_vector;
 
 namespace {
-
-template <typename S>
-JointVector<S> random_vector(std::mt19937& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  JointVector<S> v;
-  for (int i = 0; i < kNumJoints; ++i) v(i) = S(u(rng));
-  return v;
-}
 
 template <typename S>
 Impairment<S> random_impairment(std::mt19937& rng) {

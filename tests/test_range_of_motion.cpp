@@ -4,6 +4,7 @@
 #include <ergohand/range_of_motion.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/errors.hpp"
+#include "helpers/fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -16,6 +17,7 @@ using namespace ergohand;
 using Catch::Matchers::Contains;
 using ergohand::test::error_of;
 using ergohand::test::IsApprox;
+using ergohand::test::random_vector;
 
 namespace {
 
@@ -30,14 +32,6 @@ JointVector<S> vec(std::initializer_list<double> v) {
 template <typename S>
 double deg_tol() {
   return std::is_same<S, float>::value ? 1e-4 : 1e-11;
-}
-
-template <typename S>
-JointVector<S> random_vector(std::mt19937& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  JointVector<S> v;
-  for (int i = 0; i < kNumJoints; ++i) v(i) = S(u(rng));
-  return v;
 }
 
 }  // namespace

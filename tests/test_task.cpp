@@ -4,6 +4,7 @@
 #include <ergohand/task.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/errors.hpp"
+#include "helpers/fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -16,13 +17,9 @@ using namespace ergohand;
 using Catch::Matchers::Contains;
 using ergohand::test::error_of;
 using ergohand::test::IsApprox;
+using ergohand::test::tol;
 
 namespace {
-
-template <typename S>
-double tol() {
-  return std::is_same<S, float>::value ? 2e-6 : 1e-14;
-}
 
 template <typename S>
 Vector3<S> random_point(std::mt19937& rng, double lo, double hi) {

@@ -4,6 +4,7 @@
 // recordings in ERGOHAND_XSENS_DATA_DIR (skipped when it is absent).
 #include "helpers/approx.hpp"
 #include "helpers/errors.hpp"
+#include "helpers/fixtures.hpp"
 #include "helpers/xsens_data.hpp"
 #include "mvnx.hpp"
 
@@ -16,8 +17,9 @@
 
 using namespace ergohand;
 using namespace ergohand::xsens;
-using ergohand::test::error_of;
 using ergohand::test::IsApprox;
+using ergohand::test::deg;
+using ergohand::test::error_of;
 
 namespace {
 
@@ -75,12 +77,6 @@ MvnPose pose_from_model(const ArmModeld& model, const JointVectord& q) {
   pose.position[segment_index(arm.forearm)] = landmark(f, Landmark::Elbow);
   pose.position[segment_index(arm.hand)] = landmark(f, Landmark::Wrist);
   return pose;
-}
-
-JointVectord deg(double a, double b, double c, double d, double e, double f, double g, double h) {
-  JointVectord v;
-  v << a, b, c, d, e, f, g, h;
-  return deg_to_rad(v);
 }
 
 /// A small, valid MVNX v4 document: 23 segments with the connector points, the 22 joints,
