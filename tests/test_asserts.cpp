@@ -10,12 +10,11 @@
 #include <ergohand/task.hpp>
 
 #include <catch2/catch.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <string>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 using namespace ergohand;
 

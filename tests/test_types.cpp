@@ -16,7 +16,8 @@ using namespace ergohand;
 using Catch::Matchers::Contains;
 using ergohand::test::IsApprox;
 
-TEST_CASE("joint_name names every joint in docs/model.md §2 order and 'unknown' out of range", "[types]") {
+TEST_CASE("joint_name names every joint in docs/model.md §2 order and 'unknown' out of range",
+          "[types]") {
   const char* expected[kNumJoints] = {
       "trunk_flexion", "shoulder_abduction", "shoulder_flexion", "shoulder_internal_rotation",
       "elbow_flexion", "forearm_pronation",  "wrist_flexion",    "wrist_deviation"};

@@ -61,7 +61,7 @@ struct AnthropometryLimits {
   static constexpr double kMaxStature = 2.5;  ///< [m]
   /// [m] longest segment vector; from_stature(kMaxStature) gives at most 0.73 m
   static constexpr double kMaxSegmentLength = 1.0;
-  static constexpr double kMaxHandLength = 0.5;        ///< [m]
+  static constexpr double kMaxHandLength = 0.5;         ///< [m]
   static constexpr double kMaxCarryingAngleDeg = 30.0;  ///< [deg] largest |γ|
 };
 

@@ -174,8 +174,7 @@ class HandoverOptimizer {
         slsqp_from_start(s, i);
         continue;
       }
-      const LocalRun a =
-          sqp_from(s, start(s, i), i == 0 ? SolvePath::Sqp : SolvePath::SqpRestart);
+      const LocalRun a = sqp_from(s, start(s, i), i == 0 ? SolvePath::Sqp : SolvePath::SqpRestart);
       if (i < 2) first[static_cast<std::size_t>(i)] = a;
       if (!succeeded(a)) s.sqp_failed |= i < 32 ? (1u << i) : 0u;
     }
@@ -214,8 +213,8 @@ class HandoverOptimizer {
     if (succeeded(s.best) || !options_.fallbacks) return;
     if (!auglag_ran && !budget_exhausted()) auglag_then_polish(s);
     for (int r = 0; r < options_.restarts && !succeeded(s.best) && !budget_exhausted(); ++r)
-      consider(s, run_nlopt(NloptMethod::Slsqp, start(s, s.num_starts + r),
-                            SolvePath::SlsqpRestart));
+      consider(s,
+               run_nlopt(NloptMethod::Slsqp, start(s, s.num_starts + r), SolvePath::SlsqpRestart));
   }
 
   /// The Status of a solve whose best run is `best`.
@@ -224,8 +223,7 @@ class HandoverOptimizer {
     if (is_feasible(best)) {
       if (best.converged()) return Status::Optimal;
       if (c.time_left() <= 0.0 || best.outcome == LocalOutcome::MaxTime) return Status::MaxTime;
-      if (c.evaluations >= options_.max_evaluations ||
-          best.outcome == LocalOutcome::MaxEvaluations)
+      if (c.evaluations >= options_.max_evaluations || best.outcome == LocalOutcome::MaxEvaluations)
         return Status::MaxEvaluations;
       return Status::SolverFailure;
     }
@@ -256,8 +254,7 @@ class HandoverOptimizer {
     return a.violation <= options_.feasibility_tolerance;
   }
   [[nodiscard]] bool budget_exhausted() const noexcept {
-    return state_->ctx.time_left() <= 0.0 ||
-           state_->ctx.evaluations >= options_.max_evaluations;
+    return state_->ctx.time_left() <= 0.0 || state_->ctx.evaluations >= options_.max_evaluations;
   }
 
   /// Start i of the search (detail/starts.hpp).

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// Healthy joint ranges of motion (two named tables, docs/model.md §8) and the impaired bounds
-/// that the impairment matrix derives from them (docs/model.md §9; docs/optimisation.md §1, Eq. 4–5).
+/// that the impairment matrix derives from them (docs/model.md §9; docs/optimisation.md §1, Eq.
+/// 4–5).
 #pragma once
 
 #include <ergohand/impairment.hpp>

@@ -80,8 +80,8 @@ struct SolverOptions {
   int max_evaluations{4000};           ///< objective evaluations over every run of one solve, ≥ 1
   int max_evaluations_per_attempt{400};  ///< cap of one local run, ≥ 1
   int max_evaluations_per_restart{60};   ///< cap of the SQP from each further cold start, ≥ 1
-  double max_time_s{0.05};  ///< [s] wall-time budget of one solve, in (0, kMaxTimeS]
-  int cold_starts{3};       ///< SQP starts of a cold solve (measured, nominal, midpoint, …), ≥ 1
+  double max_time_s{0.05};               ///< [s] wall-time budget of one solve, in (0, kMaxTimeS]
+  int cold_starts{3};  ///< SQP starts of a cold solve (measured, nominal, midpoint, …), ≥ 1
   bool mirror_start{true};  ///< cold solves also start from the mirror branch of the best optimum
   bool cold_auglag{false};  ///< cold solves also run AUGLAG + LBFGS polished by SLSQP
   bool own_sqp{true};       ///< starts run ergohand's SQP (else NLopt SLSQP)

@@ -29,7 +29,7 @@ int main() {
   Solution s;
   s.validation = validate(SolverOptions{});
   const bool ok = s.validation.ok() && all_finite(x) && std::isfinite(evaluator.objective_value());
-  std::printf("ergohand %s core: object at %.3f %.3f %.3f, f = %.4f, %s\n", kVersion, x.x(),
-              x.y(), x.z(), evaluator.objective_value(), ok ? "ok" : "FAILED");
+  std::printf("ergohand %s core: object at %.3f %.3f %.3f, f = %.4f, %s\n", kVersion, x.x(), x.y(),
+              x.z(), evaluator.objective_value(), ok ? "ok" : "FAILED");
   return ok ? 0 : 1;
 }
