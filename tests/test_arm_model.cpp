@@ -4,23 +4,24 @@
 // against central finite differences in float and double.
 #include <ergohand/arm_model.hpp>
 #include "helpers/approx.hpp"
-#include "helpers/fixtures.hpp"
 #include "helpers/errors.hpp"
 #include "helpers/finite_difference.hpp"
+#include "helpers/fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 #include <string>
 #include <type_traits>
 
 using namespace ergohand;
-using ergohand::test::measured_right_arm;
 using Catch::Matchers::Contains;
 using Eigen::Matrix3d;
 using ergohand::test::error_of;
 using ergohand::test::IsApprox;
 using ergohand::test::max_abs_diff;
+using ergohand::test::measured_right_arm;
 
 namespace {
 
@@ -698,5 +699,25 @@ TEST_CASE("segment corrections are exact signed permutations; FK's column picks 
           CHECK(max_abs_diff(picked.segment_rotation[s], multiplied.segment_rotation[s]) <= 1e-15);
       }
     }
+  }
+}
+
+TEST_CASE("ArmModel's derived chain can be read but not written", "[arm_model]") {
+  ArmModeld m = make_arm_model(from_stature(1.75));
+  // Every accessor of the derived chain returns a const reference (or a value), even on a
+  // non-const model: only make_arm_model writes the chain.
+  STATIC_REQUIRE(std::is_const_v<std::remove_reference_t<decltype(m.dh())>>);
+  STATIC_REQUIRE(std::is_const_v<std::remove_reference_t<decltype(m.cos_alpha())>>);
+  STATIC_REQUIRE(std::is_const_v<std::remove_reference_t<decltype(m.sin_alpha())>>);
+  STATIC_REQUIRE(std::is_const_v<std::remove_reference_t<decltype(m.segment_correction())>>);
+  STATIC_REQUIRE(std::is_const_v<std::remove_reference_t<decltype(m.correction_pick())>>);
+  STATIC_REQUIRE(std::is_same_v<decltype(m.corrections_are_permutations()), bool>);
+  // The accessors read what the builder derived from the inputs.
+  const auto table = arm_dh_table(m.anthropometry, m.map);
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    CHECK(m.dh()[i].a == table[i].a);
+    CHECK(m.dh()[i].alpha == table[i].alpha);
+    CHECK(m.cos_alpha()[i] == std::cos(table[i].alpha));
+    CHECK(m.sin_alpha()[i] == std::sin(table[i].alpha));
   }
 }

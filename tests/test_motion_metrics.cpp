@@ -57,7 +57,8 @@ TEST_CASE("pipeline on a clean minimum-jerk recording", "[motion_metrics]") {
     CHECK(m.psi_mean == Approx(psi.mean));
     CHECK(m.psi_max == Approx(psi.max));
     CHECK(m.blocked_excursion_max == Approx(std::hypot(0.05, 0.08)).epsilon(1e-6));
-    // SPARC/LDLJ of the phase's speed: a single minimum-jerk bell (anchors §5: −1.406, −5.302).
+    // SPARC/LDLJ of the phase's speed: a single minimum-jerk bell (docs/metrics.md §7: −1.406,
+    // −5.302).
     CHECK(m.sparc == Approx(-1.406).margin(5e-3));
     CHECK(m.ldlj == Approx(-5.302).margin(0.05));
   }

@@ -2,9 +2,9 @@
 #include <ergohand/posture_fit.hpp>
 #include <ergohand/range_of_motion.hpp>
 #include "helpers/approx.hpp"
-#include "helpers/fixtures.hpp"
 #include "helpers/errors.hpp"
 #include "helpers/finite_difference.hpp"
+#include "helpers/fixtures.hpp"
 
 #include <catch2/catch.hpp>
 

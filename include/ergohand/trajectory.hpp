@@ -63,7 +63,8 @@ class PoseTrajectory {
   /// `out` is unchanged.
   /// @throws Error for setup-time misuse only: invalid `limits` (validate(limits), field
   ///         `limits.<name>`) or more than kMaxViaPoses via poses (field `via`).
-  /// Real-time: no allocation when Ok and `via` is given without allocating; not noexcept.
+  /// Real-time: no allocation on the Ok path (tests/test_no_alloc_motion.cpp), bounded work;
+  /// not noexcept (a failure builds its message).
   [[nodiscard]] static PlanResult plan(PoseTrajectory& out, const State& start, const Pose& target,
                                        const Limits& limits = Limits{},
                                        const std::vector<Pose>& via = {}) {
