@@ -321,6 +321,22 @@ TEST_CASE("contract: answers do not depend on the machine's load by default",
   CHECK(json::parse(tiny.out).at("status") == "max_time");
 }
 
+TEST_CASE("contract: plan's last sample is the target, also 900 m away", "[cli][plan][contract]") {
+  for (const double x : {0.6, 900.0}) {
+    const json request =
+        with(with(plan_request(), "/target/position", {x, 0.2, 0.3}), "/rate_hz", 0.5);
+    const Run r = run_cli({"plan"}, request.dump());
+    INFO("target x " << x << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const json samples = json::parse(r.out).at("samples");
+    REQUIRE(samples.size() >= 2);
+    const json& last = samples.back();
+    CHECK(last[1].get<double>() == Approx(x).epsilon(1e-12));
+    CHECK(last[2].get<double>() == Approx(0.2).epsilon(1e-12));
+    CHECK(last[3].get<double>() == Approx(0.3).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("contract: no numeric answer field is null", "[cli][contract]") {
   for (const auto& [command, request] : std::vector<std::pair<std::string, json>>{
            {"fk", fk_request()}, {"solve", solve_request()}, {"plan", plan_request()}}) {

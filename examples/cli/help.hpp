@@ -40,9 +40,11 @@ shoulder_abduction, shoulder_flexion, shoulder_internal_rotation, elbow_flexion,
 forearm_pronation, wrist_flexion, wrist_deviation; all 0 = N-pose (arms hanging, palms facing
 the thighs, thumbs forward). Unknown request fields are ignored.
 
-Exit codes: 0 success (an "infeasible" solve is a success), 2 invalid input (one line
-"error: <field>: <reason>" on stderr and nothing on stdout for a single request; in --batch
-mode, at least one bad line), 1 internal failure.
+Exit codes: 0 success (an "infeasible" solve is a success), 2 invalid input, also an input
+that cannot be read (one line "error: <field>: <reason>" on stderr and nothing on stdout for a
+single request; in --batch mode, at least one bad line), 1 internal failure, 130 / 143 stopped
+by SIGINT / SIGTERM (the answer being written is finished). A request (or --batch line) is at
+most 16 MiB; duplicate keys are rejected.
 )";
 
 /// Request fields shared by fk and solve.
@@ -115,8 +117,9 @@ Request (a JSON object):
       d_elbow           minimum horizontal distance elbow - L5/S1 [m], default 0.25
       object_in_hand    [3] object centre in the hand frame [m], default [0,0,0]
   warm_start_deg      [8] optional start posture [deg], clamped into the impaired bounds
-  solver              optional {"max_time_s": budget [s] (default 0.05),
-                                "max_evaluations": budget (default 4000)}
+  solver              optional {"max_evaluations": budget, an integer >= 1 (default 4000),
+                                "max_time_s": budget [s] in (0, 1e6] (default 60, a safety
+                                stop: answers are bounded by evaluations, not by the load)}
 
 Response:
   status              "optimal" (every constraint holds within 1e-6 m, or rad for joint
@@ -306,7 +309,7 @@ csv: a header t_s,q1_deg,...,q8_deg,residual_m,trunk_residual_m, then one row pe
                     shoulder-girdle motion; the arm must match)
 
 Errors (exit 2, one line "error: <field>: <reason>", nothing on stdout): "file" (cannot be
-read), "mvnx..." (not XML, or the element or attribute that is missing or malformed),
+read, or a directory), "mvnx..." (not XML, or the element or attribute that is missing or malformed),
 "subject...." (an implausible calibration, e.g. |carrying angle| >= 45 deg), or the option.
 )";
 }

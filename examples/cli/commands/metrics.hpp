@@ -231,7 +231,7 @@ struct CsvRecording {
   return r;
 }
 
-/// The response object: exactly the fields of ../shared/CLI.md, in that order.
+/// The response object: exactly the fields of docs/cli.md ("ergohand metrics"), in that order.
 [[nodiscard]] inline json metrics_to_json(const MotionMetrics<double>& m) {
   auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   json j;

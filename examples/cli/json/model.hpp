@@ -8,6 +8,7 @@
 
 #include <ergohand/ergohand.hpp>
 #include "../failure.hpp"
+#include "fields.hpp"
 #include "read.hpp"
 
 #include <climits>
@@ -181,12 +182,13 @@ inline constexpr double kDefaultMaxTimeS = 60.0;
   if (!s) return o;
   expect_object(*s, "solver");
   o.max_time_s = number_or(*s, "solver", "max_time_s", o.max_time_s);
-  if (!(o.max_time_s > 0)) throw Failure("solver.max_time_s", "must be positive");
+  // An integer first (the conversion is the CLI's); its range is the library's.
   const double n = number_or(*s, "solver", "max_evaluations", o.max_evaluations);
   if (!(n >= 1 && n <= INT_MAX && n == std::floor(n)))
     throw Failure("solver.max_evaluations",
                   "must be an integer in [1, " + std::to_string(INT_MAX) + "]");
   o.max_evaluations = static_cast<int>(n);
+  if (const Validation v = validate(o); !v) throw Failure(request_field(v.field), v.reason);
   return o;
 }
 
