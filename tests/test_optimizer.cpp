@@ -328,7 +328,6 @@ TEST_CASE("invalid problems give InvalidInput naming the field", "[optimizer][va
     CHECK(s.status == Status::InvalidInput);
     CHECK_FALSE(s.validation.ok());
     CHECK_THAT(s.validation.message(), Catch::Contains(message_part));
-    CHECK(s.message == s.validation.message());
     CHECK(s.path == SolvePath::None);
     CHECK(s.evaluations == 0);
   };

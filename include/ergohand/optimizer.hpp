@@ -99,7 +99,6 @@ class HandoverOptimizer {
     Solution sol;
     try {
       if (Validation v = check_input(problem, warm); !v) {
-        sol.message = v.message();
         sol.validation = std::move(v);
         return finish_invalid(sol, t0);
       }
@@ -111,7 +110,6 @@ class HandoverOptimizer {
     if (!prepare(problem, warm, t0)) {
       sol.status = Status::SolverFailure;
       sol.validation = {"options", "NLopt rejected the problem set-up"};
-      sol.message = "NLopt rejected the problem set-up";
       return finish(sol, LocalRun{}, problem, t0);
     }
     // The problem is non-convex (kinematic branches give several local optima), so a cold

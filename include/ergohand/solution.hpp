@@ -129,7 +129,6 @@ struct Solution {
   SolvePath path{SolvePath::None};
   /// For InvalidInput: the offending field and the reason; ok() (empty field) otherwise.
   Validation validation{};
-  std::string message{};  ///< deprecated: validation.message(); to be removed
   JointVectord q{JointVectord::Constant(std::numeric_limits<double>::quiet_NaN())};  ///< q* [rad]
   double objective{std::numeric_limits<double>::quiet_NaN()};                        ///< f(q*)
   double psi{std::numeric_limits<double>::quiet_NaN()};           ///< Ψ(q*) [rad²]
