@@ -131,3 +131,25 @@ if(ERGOHAND_BUILD_EXAMPLES)
                          ${ERGOHAND_SKIP_RETURN_CODE})
   endforeach()
 endif()
+
+# Catch2 and Eigen precompiled once and shared by the test executables with the same flags
+# (about 1.5-2.5 s less per translation unit; docs/performance.md, "CI build time"). Not
+# shared with test_no_alloc (its eigen_assert must precede Eigen), nor with the executables
+# that define CATCH_CONFIG_EXTERNAL_INTERFACES (ergohand_xsens_data), nor with main.cpp.
+# ergohand's own headers stay out: their template instantiations are made at the end of each
+# translation unit, which a precompiled header does not save.
+option(ERGOHAND_TEST_PCH "Precompile Catch2 and Eigen for the test executables" ON)
+if(ERGOHAND_TEST_PCH)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp
+       CONTENT "// The precompiled headers of the tests; no code.\n")
+  add_library(ergohand_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)
+  target_link_libraries(ergohand_test_pch PRIVATE ergohand_test_main)
+  target_precompile_headers(
+    ergohand_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Geometry> <random> <string>
+    <vector>)
+  set(ergohand_pch_users ${ERGOHAND_TESTS} test_odr ${ERGOHAND_CLI_TESTS})
+  list(REMOVE_ITEM ergohand_pch_users test_no_alloc ${ERGOHAND_XSENS_DATA_TESTS})
+  foreach(name IN LISTS ergohand_pch_users)
+    target_precompile_headers(${name} REUSE_FROM ergohand_test_pch)
+  endforeach()
+endif()
