@@ -37,3 +37,25 @@ target_link_libraries(fuzz_mvnx PRIVATE pugixml::pugixml)
 # The seed generator is an ordinary program.
 add_executable(make_fuzz_seeds make_seeds.cpp)
 target_link_libraries(make_fuzz_seeds PRIVATE fuzz_common)
+
+# The JSON request readers of `ergohand fk`, `solve` and `plan` (examples/cli): one harness
+# per command, from fuzz_request.cpp; seeds in fuzz/requests/<command>/.
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(CLI11 2 REQUIRED CONFIG)
+find_package(NLopt REQUIRED CONFIG)
+if(TARGET NLopt::nlopt)
+  set(fuzz_nlopt NLopt::nlopt)
+else()
+  set(fuzz_nlopt NLopt::nlopt_cxx)
+endif()
+set(fuzz_request_commands fk solve plan)
+foreach(index RANGE 2)
+  list(GET fuzz_request_commands ${index} command)
+  set(name fuzz_request_${command})
+  add_executable(${name} fuzz_request.cpp)
+  target_compile_definitions(${name} PRIVATE ERGOHAND_FUZZ_COMMAND=${index})
+  target_link_libraries(${name} PRIVATE fuzz_common nlohmann_json::nlohmann_json CLI11::CLI11
+                                        ${fuzz_nlopt})
+  target_compile_options(${name} PRIVATE ${sanitizers} -fno-omit-frame-pointer)
+  target_link_options(${name} PRIVATE ${sanitizers})
+endforeach()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
-# Builds the libFuzzer harnesses of fuzz/ with clang (-fsanitize=fuzzer,address,undefined),
+# Builds the libFuzzer harnesses of fuzz/ (the Xsens parsers and the JSON request readers of
+# ergohand fk, solve and plan) with clang (-fsanitize=fuzzer,address,undefined),
 # writes their seed corpora and runs each for a fixed time; any crash, sanitizer report or
 # broken invariant fails the script. ERGOHAND_FUZZ_SECONDS sets the time per harness.
 set -euo pipefail
@@ -20,11 +21,17 @@ else
   "$build/make_fuzz_seeds" "$build/seeds"
 fi
 
-for harness in datagram reassembler mvnx; do
+for harness in datagram reassembler mvnx request_fk request_solve request_plan; do
   corpus="$build/corpus/$harness"
   mkdir -p "$corpus" "$build/artifacts"
   extra=()
   if [[ "$harness" == mvnx ]]; then extra=(-dict="$root/fuzz/mvnx.dict" -max_len=65536); fi
+  # The CLI's JSON request readers: seeds are the example requests of fuzz/requests/<command>/.
+  if [[ "$harness" == request_* ]]; then
+    mkdir -p "$build/seeds/$harness"
+    cp "$root/fuzz/requests/${harness#request_}"/*.json "$build/seeds/$harness/"
+    extra=(-dict="$root/fuzz/request.dict" -max_len=8192)
+  fi
   # Inputs that once crashed (fuzz/regressions/<harness>/) run first, as part of the corpus.
   regressions=()
   if [[ -d "$root/fuzz/regressions/$harness" ]]; then regressions=("$root/fuzz/regressions/$harness"); fi
