@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 using namespace ergohand;
 
@@ -90,4 +91,24 @@ TEST_CASE("trajectory sampling, state and B-spline evaluation do not allocate", 
   CHECK(eigen == 0);
   CHECK(news == 0);
   CHECK(std::isfinite(sum));
+}
+
+TEST_CASE("trajectory plan and replan into a caller-owned trajectory do not allocate",
+          "[no_alloc]") {
+  CartesianStated start;
+  start.position << 0.3, 0.0, 0.5;
+  const CartesianPosed target{Eigen::Vector3d(0.5, 0.2, 0.3),
+                              Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()))};
+  const std::vector<CartesianPosed> via{
+      CartesianPosed{Eigen::Vector3d(0.4, 0.1, 0.5), Eigen::Quaterniond::Identity()}};
+  static PoseTrajectoryd a, b;  // large: kept off the stack
+  bool ok = true;
+  const auto [eigen, news] = no_alloc::allocations_during([&] {
+    ok = ok && PoseTrajectoryd::plan(a, start, target, CartesianLimitsd{}, via).ok();
+    ok = ok && a.replan(b, 0.3 * a.duration(), target).ok();
+    ok = ok && b.replan(b, 0.1, target, via).ok();
+  });
+  CHECK(ok);
+  CHECK(eigen == 0);
+  CHECK(news == 0);
 }

@@ -573,6 +573,27 @@ TEST_CASE("re-planning a moving robot with lower limits gets start_beyond_limits
   s.angular_velocity.setZero();
   REQUIRE(s.angular_acceleration.norm() > comfort.angular_acceleration);
   CHECK(field_at(0.02, s) == "start.angular_acceleration");
+  // replan() under the lower limits reports the same, without throwing, and leaves out as is.
+  {
+    PoseTrajectoryd out = fast;
+    PlanResult r;
+    REQUIRE_NOTHROW(r = fast.replan(out, 0.5 * fast.duration(), g, comfort));
+    CHECK(r.status == PlanStatus::StartBeyondLimits);
+    CHECK(r.error.field == "start.velocity");
+    CHECK(out.duration() == fast.duration());
+    REQUIRE_NOTHROW(r = fast.replan(out, 0.02, g, comfort));
+    CHECK(r.status == PlanStatus::StartBeyondLimits);
+    CHECK(r.error.field == "start.acceleration");
+    // A slow move re-planned under higher limits is fine, and continues from its state.
+    const PoseTrajectoryd slow = PoseTrajectoryd::plan(s0, g, comfort);
+    const CartesianStated mid = slow.state(0.5 * slow.duration());
+    REQUIRE(slow.replan(out, 0.5 * slow.duration(), CartesianPosed{s0.position, s0.orientation},
+                        CartesianLimitsd::panda()));
+    CHECK(out.limits().velocity == CartesianLimitsd::panda().velocity);
+    CHECK(out.sample(0.0).position == mid.position);
+    CHECK((out.sample(0.0).velocity - mid.velocity).norm() <= 1e-12);
+    CHECK(out.sample(out.duration()).position == s0.position);
+  }
   // replan() into the trajectory itself: a bad target leaves it as it was.
   PoseTrajectoryd tr = fast;
   CartesianPosed far = g;

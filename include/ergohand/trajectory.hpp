@@ -76,12 +76,18 @@ class PoseTrajectory {
   /// same limits, written to `out` (which may be *this). Outcomes as for plan().
   [[nodiscard]] PlanResult replan(PoseTrajectory& out, Scalar t, const Pose& target,
                                   const std::vector<Pose>& via = {}) const {
+    return replan(out, t, target, Limits(limits_), via);
+  }
+  /// replan() under other limits (e.g. comfort() when a person comes close). The state at t
+  /// must be within them: StartBeyondLimits (or StartUnstoppable) otherwise.
+  [[nodiscard]] PlanResult replan(PoseTrajectory& out, Scalar t, const Pose& target,
+                                  const Limits& limits, const std::vector<Pose>& via = {}) const {
     if (!(t >= Scalar(0))) t = Scalar(0);
     t = std::min(t, duration_);
     const Piece& seg = segment_at(t);
     const State s = state(t);
-    const Limits limits = limits_;
-    return plan_impl(out, s, target, limits, via, Impl::hints_at(seg, t - seg.t0));
+    const Limits copy = limits;  // out may be *this, and limits its limits()
+    return plan_impl(out, s, target, copy, via, Impl::hints_at(seg, t - seg.t0));
   }
 
   /// Setup-time convenience: plan() that returns the trajectory.
