@@ -61,6 +61,9 @@ option(ERGOHAND_CHECK_HEADERS_ALONE "Compile every public header on its own" ON)
 if(ERGOHAND_CHECK_HEADERS_ALONE)
   file(GLOB_RECURSE ERGOHAND_PUBLIC_HEADERS CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/include/ergohand/*.hpp)
+  # The umbrella only includes the others; test_odr compiles it alone (without precompiled
+  # headers), in two translation units.
+  list(FILTER ERGOHAND_PUBLIC_HEADERS EXCLUDE REGEX "/include/ergohand/ergohand\\.hpp$")
   set(ERGOHAND_HEADER_TUS "")
   foreach(header IN LISTS ERGOHAND_PUBLIC_HEADERS)
     file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${header})
@@ -134,8 +137,9 @@ endif()
 
 # Catch2 and Eigen precompiled once and shared by the test executables with the same flags
 # (about 1.5-2.5 s less per translation unit; docs/performance.md, "CI build time"). Not
-# shared with test_no_alloc (its eigen_assert must precede Eigen), nor with the executables
-# that define CATCH_CONFIG_EXTERNAL_INTERFACES (ergohand_xsens_data), nor with main.cpp.
+# shared with test_no_alloc (its eigen_assert must precede Eigen), test_odr (it checks that
+# the umbrella header compiles on its own), the executables that define
+# CATCH_CONFIG_EXTERNAL_INTERFACES (ergohand_xsens_data), or main.cpp.
 # ergohand's own headers stay out: their template instantiations are made at the end of each
 # translation unit, which a precompiled header does not save.
 option(ERGOHAND_TEST_PCH "Precompile Catch2 and Eigen for the test executables" ON)
@@ -147,7 +151,7 @@ if(ERGOHAND_TEST_PCH)
   target_precompile_headers(
     ergohand_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Geometry> <random> <string>
     <vector>)
-  set(ergohand_pch_users ${ERGOHAND_TESTS} test_odr ${ERGOHAND_CLI_TESTS})
+  set(ergohand_pch_users ${ERGOHAND_TESTS} ${ERGOHAND_CLI_TESTS})
   list(REMOVE_ITEM ergohand_pch_users test_no_alloc ${ERGOHAND_XSENS_DATA_TESTS})
   foreach(name IN LISTS ergohand_pch_users)
     target_precompile_headers(${name} REUSE_FROM ergohand_test_pch)
