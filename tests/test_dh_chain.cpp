@@ -12,9 +12,9 @@
 #include <type_traits>
 
 using namespace ergohand;
+using ergohand::test::IsApprox;
 using ergohand::test::measured_right_arm;
 using ergohand::test::tol;
-using ergohand::test::IsApprox;
 
 namespace {
 
