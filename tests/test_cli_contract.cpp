@@ -105,6 +105,19 @@ std::string entry(const std::string& text, const std::string& start, const std::
   return text.substr(a, b == std::string::npos ? std::string::npos : b - a);
 }
 
+/// Waits (up to 20 s) until process `pid` catches `sig`, i.e. has installed its handler.
+void wait_for_handler(pid_t pid, int sig) {
+  for (int i = 0; i < 2000; ++i) {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("SigCgt:", 0) == 0 &&
+          ((std::stoull(line.substr(7), nullptr, 16) >> (sig - 1)) & 1u))
+        return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  FAIL("the child never installed its handler for signal " << sig);
+}
+
 }  // namespace
 
 TEST_CASE("contract: every command rejects bad input with its exit code and field",
@@ -283,6 +296,7 @@ TEST_CASE("contract: SIGTERM never leaves half an answer on stdout", "[cli][sign
   posix_spawn_file_actions_destroy(&actions);
   close(pipe_fd[1]);
 
+  wait_for_handler(pid, SIGTERM);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // not reading: the pipe fills
   REQUIRE(kill(pid, SIGTERM) == 0);
   std::string out;
@@ -303,6 +317,36 @@ TEST_CASE("contract: SIGTERM never leaves half an answer on stdout", "[cli][sign
   CHECK(lines.size() < 400);  // stopped early
   REQUIRE(lines.front().size() > 4096);
   for (const std::string& line : lines) CHECK(json::parse(line).at("status") == "optimal");
+}
+
+TEST_CASE("contract: SIGINT while waiting for the request exits 130 with one line",
+          "[cli][signals][contract]") {
+  int in_fd[2];
+  REQUIRE(pipe(in_fd) == 0);  // the write end stays open: the tool waits for its request
+  TempFile out, err;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, in_fd[0], 0);
+  posix_spawn_file_actions_addclose(&actions, in_fd[1]);
+  posix_spawn_file_actions_addopen(&actions, 1, out.path().c_str(), O_WRONLY | O_TRUNC, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err.path().c_str(), O_WRONLY | O_TRUNC, 0);
+  std::vector<std::string> storage{ERGOHAND_CLI_PATH, "fk"};
+  std::vector<char*> argv;
+  for (std::string& s : storage) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, ERGOHAND_CLI_PATH, &actions, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&actions);
+  close(in_fd[0]);
+  wait_for_handler(pid, SIGINT);
+  REQUIRE(kill(pid, SIGINT) == 0);
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  close(in_fd[1]);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 128 + SIGINT);
+  CHECK(out.read().empty());
+  CHECK_THAT(err.read(), Catch::StartsWith("error: signal: stopped by SIGINT"));
 }
 
 TEST_CASE("contract: answers do not depend on the machine's load by default",
