@@ -146,8 +146,7 @@ class DenseQp {
 
   /// J_ = L⁻ᵀ for G = L Lᵀ (plain loops: Eigen's LLT and triangular solves take their
   /// dynamic-size kernels for an 8 × 8 matrix). False when G is not positive definite.
-  /// Divisions are by the N reciprocals of L's diagonal only: they were a quarter of the QP's
-  /// time when every entry divided.
+  /// Divisions are by the N reciprocals of L's diagonal only (why: docs/performance.md).
   bool inverse_cholesky_transpose(const Matrix& G) noexcept {
     Matrix L = Matrix::Zero();
     Vector inverse_diagonal;
