@@ -9,12 +9,18 @@ set(ERGOHAND_BASICS
     04_trajectory_1khz
     05_motion_metrics
     06_read_mvnx)
+# Only the two that solve need ergohand::optimizer (NLopt); the others need Eigen alone.
+set(ERGOHAND_BASICS_SOLVING 02_solve 03_online_resolve)
 foreach(name IN LISTS ERGOHAND_BASICS)
-  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+  set(library ergohand::ergohand)
+  if(name IN_LIST ERGOHAND_BASICS_SOLVING)
+    set(library ergohand::optimizer)
+  endif()
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp OR NOT TARGET ${library})
     continue()
   endif()
   add_executable(ergohand_basics_${name} ${name}.cpp)
-  target_link_libraries(ergohand_basics_${name} PRIVATE ergohand::optimizer ergohand_dev_flags)
+  target_link_libraries(ergohand_basics_${name} PRIVATE ${library} ergohand_dev_flags)
   set_target_properties(ergohand_basics_${name} PROPERTIES OUTPUT_NAME ${name})
 endforeach()
 target_compile_definitions(ergohand_basics_05_motion_metrics
