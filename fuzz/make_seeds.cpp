@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Writes the seed corpora of the fuzz harnesses: datagrams of every decoded type built with the
-// encoder from values of ../shared/reference/xsens.md (one per file, for fuzz_datagram), framed
+// encoder from values of docs/xsens.md (one per file, for fuzz_datagram), framed
 // datagram streams (for fuzz_reassembler), and MVNX documents (for fuzz_mvnx): a small
 // synthetic one, plus the sample recordings cut to a few frames when their folder is given.
 //

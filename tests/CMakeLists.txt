@@ -126,7 +126,7 @@ if(ERGOHAND_BUILD_EXAMPLES)
   target_link_libraries(test_cli_mvnx PRIVATE ergohand_xsens)
   target_link_libraries(test_cli_stream PRIVATE ergohand_xsens)
   # The Xsens adapter's headers (examples/xsens), on synthetic data and the recordings.
-  set(ERGOHAND_XSENS_TESTS test_xsens_mvnx)
+  set(ERGOHAND_XSENS_TESTS test_xsens_mvnx test_xsens_pose)
   foreach(name IN LISTS ERGOHAND_XSENS_TESTS)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_xsens ergohand_xsens_data)

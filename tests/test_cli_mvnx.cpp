@@ -75,8 +75,8 @@ TEST_CASE("mvnx writes the segments line, then q and residuals per normal frame"
     const xsens::MappedPose m = mapper.map(parsed.frames[normal[k - 1]].pose);
     for (int i = 0; i < 8; ++i)
       CHECK(q[static_cast<std::size_t>(i)] == ergohand::rad_to_deg(m.q(i)));
-    CHECK(line.at("residual_m").get<double>() == m.residual_m);
-    CHECK(line.at("trunk_residual_m").get<double>() == m.trunk_residual_m);
+    CHECK(line.at("residual_m").get<double>() == m.arm_residual);
+    CHECK(line.at("trunk_residual_m").get<double>() == m.trunk_residual);
     CHECK(line.at("residual_m").get<double>() <= (mapping == "fit" ? 0.001 : 0.01));
     CHECK(line.at("trunk_residual_m").get<double>() <= 0.05);
   }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `ergohand listen` and `ergohand replay` (examples/cli/stream.hpp) against ../shared/CLI.md:
-// a replay → listen round trip over loopback, timeouts, rejection counters and bad options.
+// `ergohand listen` and `ergohand replay` (examples/cli/commands/listen.hpp, replay.hpp) against
+// docs/cli.md and docs/xsens.md: a replay → listen round trip over loopback, timeouts, rejection
+// counters and bad options.
 #include "../examples/xsens/protocol_writer.hpp"
 #include "../examples/xsens/udp.hpp"
 #include "helpers/cli_runner.hpp"

@@ -86,6 +86,6 @@ TEST_CASE("the Xsens pose mapping does not allocate", "[no_alloc]") {
     });
     CHECK(eigen == 0);
     CHECK(news == 0);
-    CHECK(std::isfinite(out.residual_m));
+    CHECK(std::isfinite(out.arm_residual));
   }
 }

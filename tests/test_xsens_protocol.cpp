@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The MVN real-time network protocol (examples/xsens/protocol.hpp, reassembler.hpp,
-// protocol_writer.hpp, udp.hpp) against ../shared/reference/xsens.md §1. The datagrams of the
-// decoding tests are written byte by byte here, independently of the encoder.
+// protocol_writer.hpp, udp.hpp) against docs/xsens.md, "The network stream in detail". The
+// datagrams of the decoding tests are written byte by byte here, independently of the encoder.
 #include "../examples/xsens/protocol.hpp"
 #include "../examples/xsens/protocol_writer.hpp"
 #include "../examples/xsens/reassembler.hpp"
@@ -46,7 +46,7 @@ struct Build {
     for (char c : s) b.push_back(static_cast<std::uint8_t>(c));
     return *this;
   }
-  /// Header per xsens.md §1.2 for a payload of `payload` bytes.
+  /// Header per docs/xsens.md "Header" for a payload of `payload` bytes.
   Build& header(const char* type, std::uint32_t sample, int counter, int items,
                 std::uint32_t time_ms, int character, int body, std::uint16_t payload) {
     raw({'M', 'X', 'T', 'P', type[0], type[1]});
@@ -78,7 +78,7 @@ Reject decode(const Bytes& d, Message& m) { return decode_datagram(d.data(), d.s
 }  // namespace
 
 TEST_CASE("header: the 24 bytes of the captured MXTP02 datagram decode field by field") {
-  // xsens.md §1.2: "MXTP02", sample 6681, counter 0x80, 23 items, 27837 ms, character 0,
+  // docs/xsens.md "Header": "MXTP02", sample 6681, counter 0x80, 23 items, 27837 ms, character 0,
   // 23 segments / 0 props / 0 fingers, reserved 0, payload 736 = 23 × 32.
   Bytes d{0x4D, 0x58, 0x54, 0x50, 0x30, 0x32, 0x00, 0x00, 0x1A, 0x19, 0x80, 0x17,
           0x00, 0x00, 0x6C, 0xBD, 0x00, 0x17, 0x00, 0x00, 0x00, 0x00, 0x02, 0xE0};
@@ -142,7 +142,7 @@ TEST_CASE("type 02: segment poses decode to metres and w,x,y,z quaternions") {
   CHECK(m.poses[1].orientation.vec().isZero(0));
   CHECK(m.joint_angles.empty());
 
-  // The captured RightUpperArm of xsens.md §4, through the float32 wire format.
+  // The captured RightUpperArm of a captured datagram, through the float32 wire format.
   Build c;
   c.header("02", 6681, 0x80, 1, 27837, 0, 23, 32);
   pose_item(c, 9, -0.0128f, 0.2230f, 1.5700f, 0.7636f, 0.6395f, -0.0889f, 0.0017f);
@@ -171,7 +171,7 @@ TEST_CASE("type 20: joint angles keep parent/child point IDs and degrees in item
 }
 
 TEST_CASE("type 13: T-pose segment origins, then point definitions") {
-  // First packet (xsens.md §1.4): 2 segments, 0 points.
+  // First packet (docs/xsens.md "Message types and items"): 2 segments, 0 points.
   Build first;
   const std::uint16_t payload1 = 4 + (4 + 6 + 12) + (4 + 2 + 12) + 4;
   first.header("13", 0, 0x00, 0, 0, 0, 23, payload1);
@@ -359,7 +359,7 @@ TEST_CASE("a pose sample must hold every announced segment exactly once") {
 }
 
 TEST_CASE("split samples reassemble in any arrival order") {
-  // 23 segments in three parts 0x00, 0x01, 0x82 (xsens.md §1.5).
+  // 23 segments in three parts 0x00, 0x01, 0x82 (docs/xsens.md "Split samples").
   std::vector<int> ids(23);
   std::iota(ids.begin(), ids.end(), 1);
   const std::vector<Bytes> parts{pose_datagram(500, 0x00, {ids.begin(), ids.begin() + 8}, 23),
@@ -528,8 +528,8 @@ TEST_CASE("a pose without body-segment counts needs every body segment, or is co
 }
 
 TEST_CASE("only the chosen character's datagrams are accepted") {
-  // xsens.md §1.7: an object streamed as character 1 with one segment must not overwrite the
-  // subject's pose.
+  // docs/xsens.md "Segment IDs and characters": an object streamed as character 1 with one segment
+  // must not overwrite the subject's pose.
   const Bytes subject = pose_datagram(3, 0x80, {1, 2}, 2, 0);
   const Bytes object = pose_datagram(3, 0x80, {1}, 1, 1);
   Reassembler zero;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
-/// Definitions for pose.hpp: MVN's joint-angle recipe (../shared/reference/xsens.md §3.2), the
-/// body frame B, segment vectors, and the `euler` and `fit` mappings to the model's q
-/// (DESIGN.md §3.1; docs/xsens.md).
+/// Definitions for pose.hpp: MVN's joint-angle recipe (docs/xsens.md, "MVN's joint angles,
+/// recomputed"), the body frame B, segment vectors, and the `euler` and `fit` mappings to the
+/// model's q (docs/model.md §2; docs/xsens.md, "The mappings").
 #pragma once
 
 #include <ergohand/anthropometry.hpp>
@@ -45,7 +45,8 @@ inline Matrix3<double> rot_y90(double sign) noexcept {
   return columns(-sign * Vector3d::UnitZ(), Vector3d::UnitY(), sign * Vector3d::UnitX());
 }
 
-/// K_s: columns are the anatomical X, Y, Z axes in segment s's own MVN axes (xsens.md §3.2).
+/// K_s: columns are the anatomical X, Y, Z axes in segment s's own MVN axes (docs/xsens.md,
+/// "Frames").
 inline Matrix3<double> anatomical_constant(SegmentId s, FrameConvention c) noexcept {
   if (c == FrameConvention::V3) return rot_x90();  // v3: every segment (left arm unverified)
   const Vector3d x = Vector3d::UnitX(), y = Vector3d::UnitY(), z = Vector3d::UnitZ();
@@ -66,7 +67,8 @@ inline Matrix3<double> anatomical_constant(SegmentId s, FrameConvention c) noexc
 }
 
 /// MVN's sign of each reported component for the joint whose distal segment is `child`
-/// (xsens.md §3.2 step 5): trunk (+, +, −), right arm (−, +, +), left arm (+, −, +).
+/// (docs/xsens.md, "MVN's joint angles, recomputed"): trunk (+, +, −), right arm (−, +, +), left
+/// arm (+, −, +).
 inline Vector3d reported_signs(SegmentId child) noexcept {
   if (is_right_arm(child)) return {-1, 1, 1};
   if (is_left_arm(child)) return {1, -1, 1};
@@ -155,10 +157,10 @@ enum class ShoulderParent {
   T8,  ///< T8's anatomical frame itself
 };
 
-/// The euler mapping of one frame (DESIGN.md §3.1, xsens.md §3.4):
+/// The euler mapping of one frame (docs/model.md §2; docs/xsens.md, "The mappings"):
 /// q1 = flexion of T8 relative to B (ZXY z, trunk sign); q2, q3, q4 = shoulder XZY x, z, y of
 /// the upper arm relative to T8 (see ShoulderParent); q5 = elbow ZXY z, q6 = elbow y − 90°;
-/// q7 = wrist ZXY z, q8 = wrist x. MVN's signs (xsens.md §3.2) are the model's signs.
+/// q7 = wrist ZXY z, q8 = wrist x. MVN's signs (docs/xsens.md, eq. 2) are the model's signs.
 /// @param[out] elbow_valgus optional: the elbow's ZXY x [rad], the frame's estimate of γ
 /// Real-time: yes.
 [[nodiscard]] inline JointVectord euler_mapping(
@@ -254,13 +256,13 @@ inline MappedPose PoseMapper::map(const MvnPose& pose) noexcept {
   const PostureFit<double> fit = fit_posture(model_, m, out.q_euler, start, options);
   if (fit.status == PostureFitStatus::InvalidInput) {
     out.q = out.q_euler;
-    out.residual_m = out.trunk_residual_m = std::numeric_limits<double>::quiet_NaN();
+    out.arm_residual = out.trunk_residual = std::numeric_limits<double>::quiet_NaN();
     has_previous_ = false;
     return out;
   }
   out.q = fit.q;
-  out.residual_m = fit.arm_residual;
-  out.trunk_residual_m = fit.trunk_residual;
+  out.arm_residual = fit.arm_residual;
+  out.trunk_residual = fit.trunk_residual;
   const PostureMeasurement<double> model_points = posture_points(model_, out.q, kHandPointDistance);
   out.measured = {m.elbow_from_shoulder, m.wrist_from_shoulder, m.hand_point_from_shoulder};
   out.modelled = {model_points.elbow_from_shoulder, model_points.wrist_from_shoulder,

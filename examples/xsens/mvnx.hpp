@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// Reader for Xsens MVNX files (MVN's XML export), versions 3 and 4
-/// (../shared/reference/xsens.md §2). Built on pugixml. Setup-time code: it allocates and throws
-/// ergohand::Error naming the element or attribute that is missing or malformed.
+/// (docs/xsens.md, "Recordings (MVNX)"; Xsens' MVN user manual). Built on pugixml. Setup-time code:
+/// it allocates and throws ergohand::Error naming the element or attribute that is missing or
+/// malformed.
 #pragma once
 
 #include <ergohand/types.hpp>
@@ -65,14 +66,14 @@ struct MvnxFrame {
 
 /// A parsed MVNX document.
 struct MvnxFile {
-  int version{0};             ///< `mvnx version`: 3 or 4 (newer versions read as 4)
+  int version{0};             ///< `mvnx version`: 3 or 4 (3.x, 4.x); others are refused
   double frame_rate_hz{0};    ///< `subject frameRate`
   std::string configuration;  ///< `subject configuration`, e.g. "FullBody", "UpperBody"
   std::array<MvnxSegment, kSegmentCount> segments{};  ///< index = segment_index(id)
   std::vector<MvnxJoint> joints;
   std::vector<MvnxFrame> frames;  ///< every frame, in file order
 
-  /// Anatomical-frame constants to use with this file's orientations (xsens.md §3.2).
+  /// Anatomical-frame constants to use with this file's orientations (docs/xsens.md, "Frames").
   [[nodiscard]] FrameConvention convention() const noexcept {
     return version <= 3 ? FrameConvention::V3 : FrameConvention::V4;
   }
@@ -178,7 +179,8 @@ inline std::array<Vector3d, kJointCount> mvnx_joint_angles(const pugi::xml_node&
 
   MvnxFile file;
   const double version = detail::mvnx_number_attribute(root, "version", "mvnx");
-  if (!(version >= 3))
+  // 3.x and 4.x are read; a newer version may change the format, so it is refused.
+  if (!(version >= 3 && version < 5))
     mvnx_fail("mvnx@version", "version " + std::string(root.attribute("version").value()) +
                                   " is not supported (3 or 4)");
   file.version = version >= 4 ? 4 : 3;
@@ -351,7 +353,7 @@ inline std::array<Vector3d, kJointCount> mvnx_joint_angles(const pugi::xml_node&
 
 /// The person's calibration from a recording: segment vectors from the `<points>`, the hand
 /// length from pTopOfHand, and the carrying angle γ as the median elbow valgus over the normal
-/// frames (DESIGN.md §3.2).
+/// frames (docs/model.md §3).
 /// @param with_carrying_angle false gives γ = 0, the paper's model (to show what γ is for)
 /// @throws Error naming what is missing
 [[nodiscard]] inline MvnCalibration calibrate(const MvnxFile& file, Side side,

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// One MVN body pose, independent of its source, and the mapping from it to the 8-DoF model's
-/// joint angles q1..q8 with residuals (DESIGN.md §3.1, ../shared/reference/xsens.md §3).
+/// joint angles q1..q8 with residuals (docs/model.md §2, docs/xsens.md "The mappings").
 ///
 /// Sources: the MVNX reader (mvnx.hpp) fills MvnPose from a file's `orientation`/`position`;
-/// the network protocol (engineer B, type-02 "pose, quaternion" datagrams) fills it from the
-/// live stream. Both are MVN's global frame (Z up, metres) with segment-to-global quaternions,
-/// so everything below works the same for both.
+/// the network stream (stream.hpp) fills it from type-02 "pose, quaternion" samples. Both are
+/// MVN's global frame (Z up, metres) with segment-to-global quaternions, so everything below
+/// works the same for both.
 ///
-/// The functions declared here are defined in mapping.hpp: include "mapping.hpp" (which
-/// includes this header) in code that calls them.
+/// The functions declared here are defined in mapping.hpp, which this header includes at its
+/// end: including either header is enough.
 #pragma once
 
 #include <ergohand/anthropometry.hpp>
@@ -39,15 +39,15 @@ struct MvnPose {
 };
 
 /// Which constants K_s relate MVN's segment frames to the anatomical (ISB-like) frames
-/// (xsens.md §3.2). The live stream uses the v4 frames.
+/// (docs/xsens.md, "Frames"). The live stream uses the v4 frames.
 enum class FrameConvention { V4, V3 };
 
 /// Euler sequences MVN reports joint angles in (both stored as x, y, z components).
 enum class EulerOrder { ZXY, XZY };
 
-/// How MVN angles become the model's q (DESIGN.md §3.1; docs/xsens.md).
+/// How MVN angles become the model's q (docs/model.md §2; docs/xsens.md, "The mappings").
 enum class Mapping {
-  Euler,  ///< MVN's angles with the conventions of xsens.md §3 (default)
+  Euler,  ///< MVN's angles with the conventions of docs/xsens.md (default)
   Fit,    ///< posture fit to the measured points, started from and regularised to Euler
 };
 
@@ -77,9 +77,9 @@ struct MappedPose {
   JointVectord q_euler{JointVectord::Zero()};  ///< [rad], the euler mapping of the same frame
   /// Largest distance between a measured and a modelled arm point (elbow, wrist, hand point),
   /// both relative to the shoulder [m].
-  double residual_m{0};
+  double arm_residual{0};
   /// Distance between measured and modelled shoulder, both relative to L5/S1 [m].
-  double trunk_residual_m{0};
+  double trunk_residual{0};
   /// MVN's elbow x (valgus) of this frame [rad], the per-frame estimate of γ.
   double elbow_valgus{0};
   std::array<Vector3d, 3> measured{};  ///< elbow, wrist, hand point − shoulder
@@ -88,15 +88,15 @@ struct MappedPose {
   Vector3d modelled_shoulder_from_l5{Vector3d::Zero()};
 };
 
-/// Anatomical frame `G_R_A = G_R_s · K_s` of a segment (xsens.md §3.2 step 2). Columns are the
-/// anatomical X (forward), Y (along the segment, proximal), Z (right) axes in G.
-/// Real-time: yes.
+/// Anatomical frame `G_R_A = G_R_s · K_s` of a segment (docs/xsens.md, "Frames", eq. 1). Columns
+/// are the anatomical X (forward), Y (along the segment, proximal), Z (right) axes in G. Real-time:
+/// yes.
 [[nodiscard]] Matrix3<double> anatomical_frame(const MvnPose& pose, SegmentId s,
                                                FrameConvention convention) noexcept;
 
 /// MVN's joint angle (x, y, z) [deg] of `joint`, recomputed from the segment orientations with
-/// the recipe of xsens.md §3.2 (equal to MVNX `jointAngle` for ZXY, `jointAngleXZY` for XZY).
-/// Real-time: yes.
+/// the recipe of docs/xsens.md, eq. 2 (equal to MVNX `jointAngle` for ZXY, `jointAngleXZY` for
+/// XZY). Real-time: yes.
 [[nodiscard]] Vector3d joint_angles_deg(const MvnPose& pose, JointId joint, EulerOrder order,
                                         FrameConvention convention) noexcept;
 
@@ -105,10 +105,10 @@ struct MappedPose {
 /// Real-time: yes.
 [[nodiscard]] Isometry3d body_frame(const MvnPose& pose, FrameConvention convention) noexcept;
 
-/// Segment vectors of one arm (in B, N-pose, DESIGN.md §3.2) from segment origins in MVN's
-/// identity/T-pose (every orientation identity: MVNX `identity` frame, or the type-13 scale
-/// packet). Vectors off a segment's axis are turned from the T-pose to the N-pose (palms to the
-/// thighs) with the v4 anatomical constants.
+/// Segment vectors of one arm (in B, N-pose, docs/model.md §3; docs/xsens.md eq. 3) from segment
+/// origins in MVN's identity/T-pose (every orientation identity: MVNX `identity` frame, or the
+/// type-13 scale packet). Vectors off a segment's axis are turned from the T-pose to the N-pose
+/// (palms to the thighs) with the v4 anatomical constants.
 /// @param tpose_origin segment origins in G [m], index = segment_index(id)
 /// @param hand_length [m] wrist to fingertip (pTopOfHand), informative
 /// @param carrying_angle γ [rad]
@@ -143,3 +143,5 @@ class PoseMapper {
 };
 
 }  // namespace ergohand::xsens
+
+#include "mapping.hpp"  // the definitions of the functions declared above

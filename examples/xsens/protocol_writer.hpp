@@ -3,7 +3,7 @@
 /// Encoder of the MVN real-time network protocol: the inverse of protocol.hpp, used by
 /// `ergohand replay` to send a recording as a real MVN stream and by the round-trip tests.
 /// Samples too large for one datagram are split on item boundaries, as MVN does
-/// (../shared/reference/xsens.md §1.5).
+/// (docs/xsens.md, "Split samples").
 #pragma once
 
 #include <ergohand/types.hpp>

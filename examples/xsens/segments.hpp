@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// Xsens MVN body segments, joints and the point names the adapter uses
-/// (../shared/reference/xsens.md §1.6, §2.4). Shared by the MVNX reader and the network stream.
+/// (docs/xsens.md, "Segment IDs and characters", "Segment vectors"). Shared by the MVNX reader and
+/// the network stream.
 #pragma once
 
 #include <ergohand/types.hpp>
@@ -195,7 +196,8 @@ struct ArmJoints {
              : ArmJoints{J::LeftT4Shoulder, J::LeftShoulder, J::LeftElbow, J::LeftWrist};
 }
 
-/// Point (`<points>`) labels used for the segment vectors, per side (xsens.md §2.4).
+/// Point (`<points>`) labels used for the segment vectors, per side (docs/xsens.md, "Segment
+/// vectors").
 struct ArmPointNames {
   std::string_view t8_to_girdle_v4;  ///< on T8: the shoulder-girdle joint, MVNX v4 label
   std::string_view t8_to_girdle_v3;  ///< the same point in MVNX v3

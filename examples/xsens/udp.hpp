@@ -2,7 +2,7 @@
 /// @file
 /// Minimal IPv4 UDP endpoints on POSIX sockets for the MVN network stream: a receiver that
 /// waits with poll() (a timeout, no busy waiting) and a sender. MVN only sends, there is no
-/// handshake (../shared/reference/xsens.md §1.1).
+/// handshake (docs/xsens.md, "Transport").
 #pragma once
 
 #include <arpa/inet.h>

@@ -92,13 +92,13 @@ inline int run_mvnx(const MvnxCommand& c) {
     if (c.csv) {
       out += detail::csv_number(f.time_s, field);
       for (int k = 0; k < kNumJoints; ++k) out += ',' + detail::csv_number(q_deg(k), field);
-      out += ',' + detail::csv_number(m.residual_m, field) + ',' +
-             detail::csv_number(m.trunk_residual_m, field) + '\n';
+      out += ',' + detail::csv_number(m.arm_residual, field) + ',' +
+             detail::csv_number(m.trunk_residual, field) + '\n';
     } else {
       const json line = {{"t_s", f.time_s},
                          {"q_deg", to_json(q_deg)},
-                         {"residual_m", m.residual_m},
-                         {"trunk_residual_m", m.trunk_residual_m}};
+                         {"residual_m", m.arm_residual},
+                         {"trunk_residual_m", m.trunk_residual}};
       if (!detail::first_non_finite(line, "").empty())
         throw Failure(field, "the frame cannot be mapped (a non-finite value)");
       out += line.dump() + '\n';
