@@ -4,6 +4,9 @@
 // quoting, plausibility ranges, whole answer lines under SIGTERM, determinism, and the
 // documented `status` / `path` values against --help and the library.
 #include <ergohand/ergohand.hpp>
+#include "../examples/cli/json/fields.hpp"
+#include "../examples/cli/json/parse.hpp"
+#include "../examples/cli/json/write.hpp"
 #include "helpers/cli_runner.hpp"
 
 #include <catch2/catch.hpp>
@@ -16,6 +19,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -418,4 +422,54 @@ TEST_CASE("docs/cli.md lists the status and path values that --help and the libr
   // Every command is implemented: nothing is documented as "rejected" or "planned".
   CHECK(doc.find("not implemented") == std::string::npos);
   CHECK(doc.find("Planned") == std::string::npos);
+}
+
+TEST_CASE("contract: a non-finite number is an internal error naming the field, not null",
+          "[cli][contract]") {
+  using ergohand::cli::Failure;
+  ergohand::cli::json answer = {{"status", "optimal"}, {"constraints", {{{"value", 0.25}}}}};
+  CHECK_NOTHROW(ergohand::cli::require_finite(answer));
+  answer["constraints"][0]["value"] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    ergohand::cli::require_finite(answer);
+    FAIL("a NaN passed");
+  } catch (const Failure& f) {
+    CHECK(f.exit_code() == 1);
+    CHECK(f.field() == "internal");
+    CHECK(f.reason() == "the answer field constraints[0].value is not a finite number");
+  }
+  answer["constraints"][0]["value"] = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_AS(ergohand::cli::require_finite(answer), Failure);
+}
+
+TEST_CASE("contract: one table renames library fields to request paths", "[cli][contract]") {
+  using ergohand::cli::request_field;
+  CHECK(request_field("stature") == "subject.stature_m");
+  CHECK(request_field("carrying_angle") == "subject.carrying_angle_deg");
+  CHECK(request_field("shoulder_from_l5") == "subject.shoulder_from_l5");
+  CHECK(request_field("q_measured[3]") == "q_measured_deg[3]");
+  CHECK(request_field("zeta") == "zeta_deg");
+  CHECK(request_field("warm_start") == "warm_start_deg");
+  CHECK(request_field("options.max_time_s") == "solver.max_time_s");
+  CHECK(request_field("via[1].orientation") == "via[1].quaternion_wxyz");
+  CHECK(request_field("target.orientation") == "target.quaternion_wxyz");
+  // Request paths and names without an entry are unchanged.
+  for (const char* same : {"alpha", "task.d_safe", "impairment.diagonal[6]", "subject.stature_m",
+                           "q_measured_deg[3]", "start.velocity", "zeta_degrees", "optionsX"})
+    CHECK(request_field(same) == same);
+}
+
+TEST_CASE("contract: quoted values are cut at 100 bytes, not inside a UTF-8 character",
+          "[cli][contract]") {
+  using ergohand::cli::excerpt;
+  using ergohand::cli::quote;
+  CHECK(quote("up") == "'up'");
+  CHECK(quote(std::string(100, 'a')) == "'" + std::string(100, 'a') + "'");
+  CHECK(quote(std::string(101, 'a')) == "'" + std::string(100, 'a') + "...'");
+  // "é" is two bytes: a cut after byte 100 would split the one at bytes 100-101.
+  const std::string text = std::string(99, 'a') + "\xc3\xa9" + "bbb";
+  CHECK(excerpt(text) == std::string(99, 'a') + "...");
+  const std::string line = ergohand::cli::error_line("field", std::string(5000, 'x') + "\n");
+  CHECK(line.size() == 1000 + 1);  // with the "..." and the newline
+  CHECK(line.find('\n') == line.size() - 1);
 }

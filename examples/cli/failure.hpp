@@ -62,7 +62,7 @@ class Failure : public std::runtime_error {
 /// The contract's error line, "error: <field>: <reason>\n": one line (line breaks become
 /// spaces), at most kMaxErrorLine bytes before the newline.
 [[nodiscard]] inline std::string error_line(const std::string& field, const std::string& reason) {
-  std::string line = excerpt("error: " + field + ": " + reason, kMaxErrorLine);
+  std::string line = excerpt("error: " + field + ": " + reason, kMaxErrorLine - 3);
   for (char& c : line)
     if (c == '\n' || c == '\r') c = ' ';
   return line + "\n";

@@ -93,13 +93,13 @@ inline int run_batch(const Handler& handle, const RequestOptions& o) {
     } catch (const Error& e) {
       const Failure f = as_failure(e);
       answer = {{"status", "invalid_input"},
-                {"error", excerpt(f.what(), kMaxErrorLine)},
+                {"error", excerpt(f.what(), kMaxErrorLine - 3)},
                 {"field", f.field()}};
       if (code == kExitOk) code = kExitInvalid;
     } catch (const Failure& f) {
       const bool invalid = f.exit_code() == kExitInvalid;
       answer = {{"status", invalid ? "invalid_input" : "internal_error"},
-                {"error", excerpt(f.what(), kMaxErrorLine)},
+                {"error", excerpt(f.what(), kMaxErrorLine - 3)},
                 {"field", f.field()}};
       if (!invalid)
         code = kExitInternal;
@@ -107,7 +107,7 @@ inline int run_batch(const Handler& handle, const RequestOptions& o) {
         code = kExitInvalid;
     } catch (const std::exception& e) {
       answer = {{"status", "internal_error"},
-                {"error", excerpt(std::string("internal: ") + e.what(), kMaxErrorLine)}};
+                {"error", excerpt(std::string("internal: ") + e.what(), kMaxErrorLine - 3)}};
       code = kExitInternal;
     }
     if (!out.write_line(answer))
