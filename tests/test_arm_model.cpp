@@ -721,3 +721,18 @@ TEST_CASE("ArmModel's derived chain can be read but not written", "[arm_model]")
     CHECK(m.sin_alpha()[i] == std::sin(table[i].alpha));
   }
 }
+
+TEST_CASE("forward_kinematics takes a dynamic-size q of 8 entries like a fixed one",
+          "[arm_model][fk]") {
+  // A dynamic-size q of another length is a precondition violation, caught by ERGOHAND_ASSERT
+  // in debug builds (a fixed-size one of another length does not compile).
+  const ArmModeld m = make_arm_model(from_stature(1.75));
+  const JointVectord q = deg_to_rad((JointVectord() << 10, 20, 30, 10, 80, -20, 15, 5).finished());
+  const Eigen::VectorXd qd = q;
+  ArmFrames<double> fixed, dynamic;
+  forward_kinematics(m, q, fixed);
+  forward_kinematics(m, qd, dynamic);
+  for (std::size_t k = 0; k < fixed.origin.size(); ++k) CHECK(fixed.origin[k] == dynamic.origin[k]);
+  for (std::size_t s = 0; s < 4; ++s)
+    CHECK(fixed.segment_rotation[s] == dynamic.segment_rotation[s]);
+}

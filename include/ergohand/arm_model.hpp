@@ -9,6 +9,7 @@
 #pragma once
 
 #include <ergohand/anthropometry.hpp>
+#include <ergohand/detail/assert.hpp>
 #include <ergohand/detail/sincos.hpp>
 #include <ergohand/detail/type_traits.hpp>
 #include <ergohand/dh_chain.hpp>
@@ -259,6 +260,7 @@ void forward_kinematics(const ArmModel<Scalar>& model, const Eigen::MatrixBase<D
   static_assert(
       Derived::SizeAtCompileTime == kNumJoints || Derived::SizeAtCompileTime == Eigen::Dynamic,
       "q must have 8 entries");
+  ERGOHAND_ASSERT(q.size() == kNumJoints, "forward_kinematics: q must have 8 entries");
   detail::right_arm_forward(model, q, frames);
   if (model.side == Side::Left) {
     for (auto& p : frames.origin) detail::mirror_point(p);
