@@ -341,14 +341,15 @@ TEST_CASE("listen: a port in use is a run-time failure naming --port", "[cli][st
 TEST_CASE("listen and replay --help describe every option", "[cli][stream][help]") {
   const Run listen = run_cli({"listen", "--help"});
   CHECK(listen.exit_code == 0);
-  for (const char* word :
-       {"--port", "9763", "--count", "--timeout", "--character", "--side", "--output", "sample",
-        "t_ms", "q_deg", "type 13", "truncated", "wrong_count", "other_character", "Exit codes"})
+  for (const char* word : {"--port", "9763", "--bind", "0.0.0.0", "--count", "--timeout",
+                           "--character", "--side", "--output", "sample", "t_ms", "q_deg",
+                           "type 13", "truncated", "wrong_count", "other_character", "Exit codes"})
     CHECK_THAT(listen.out, Catch::Contains(word));
   const Run replay = run_cli({"replay", "--help"});
   CHECK(replay.exit_code == 0);
-  for (const char* word : {"FILE.mvnx", "--host", "127.0.0.1", "--port", "--speed", "--character",
-                           "type 02", "type 13", "frames", "datagrams", "Exit codes"})
+  for (const char* word :
+       {"FILE.mvnx", "--host", "127.0.0.1", "--port", "--speed", "0.001", "SIGTERM", "--character",
+        "type 02", "type 13", "frames", "datagrams", "Exit codes"})
     CHECK_THAT(replay.out, Catch::Contains(word));
 }
 

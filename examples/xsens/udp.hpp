@@ -111,7 +111,8 @@ class UdpReceiver {
     (void)::setsockopt(fd_.get(), SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
     sockaddr_in a = detail::resolve(address, port);
     if (::bind(fd_.get(), reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
-      throw UdpError(detail::errno_text("cannot bind UDP port " + std::to_string(port)));
+      throw UdpError(
+          detail::errno_text("cannot bind UDP port " + std::to_string(port) + " on " + address));
     socklen_t len = sizeof a;
     if (::getsockname(fd_.get(), reinterpret_cast<sockaddr*>(&a), &len) != 0)
       throw UdpError(detail::errno_text("getsockname"));

@@ -56,7 +56,7 @@ inline int run_listen(const ListenOptions& o) {
   try {
     rx = std::make_unique<xsens::UdpReceiver>(o.port, o.bind);
   } catch (const xsens::UdpError& e) {
-    throw Failure("--port", std::string(e.what()) + " on " + o.bind, kExitInternal);
+    throw Failure("--port", e.what(), kExitInternal);
   }
   Output out(o.output);
 
