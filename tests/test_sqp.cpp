@@ -134,8 +134,7 @@ TEST_CASE("SQP honours its evaluation budget and reports a failed evaluation", "
         ergohand::detail::SqpResult::NumericFailure);
 }
 
-TEST_CASE("a locally infeasible start is given up at once, not after the whole budget",
-          "[sqp]") {
+TEST_CASE("a locally infeasible start is given up at once, not after the whole budget", "[sqp]") {
   // Outside the circle of radius 2, from its centre, with the objective's minimum there too:
   // the constraint's gradient vanishes, no step can reduce the violation (the elastic QP
   // relaxes it fully), and the objective does not move y either.

@@ -115,7 +115,7 @@ template <typename Scalar, typename Derived>
 void right_arm_forward(const ArmModel<Scalar>& model, const Eigen::MatrixBase<Derived>& q,
                        ArmFrames<Scalar>& out, bool apply_correction = true) noexcept {
   // The sines and cosines first: they do not depend on the chain, so they pipeline.
-  std::array<Scalar, kNumJoints> thetas, sines, cosines;
+  std::array<Scalar, kNumJoints> thetas{}, sines{}, cosines{};
   for (int i = 0; i < kNumJoints; ++i) {
     const auto k = static_cast<std::size_t>(i);
     thetas[k] = model.dh()[k].theta(Scalar(q(i)));

@@ -145,7 +145,9 @@ struct ZeroPhaseButterworth {
   /// Fewest samples `apply` accepts.
   [[nodiscard]] Eigen::Index min_samples() const noexcept { return pad + 1; }
   /// Scratch `apply` needs for n samples.
-  [[nodiscard]] Eigen::Index scratch_size(Eigen::Index n) const noexcept { return n + 2 * pad; }
+  [[nodiscard]] Eigen::Index scratch_size(Eigen::Index n) const noexcept {
+    return n + 2 * Eigen::Index(pad);
+  }
 };
 
 /// The double-pass correction factor C = (√2 − 1)^{1/(2n)} of ZeroPhaseButterworth.

@@ -293,7 +293,7 @@ class HandoverOptimizer {
   /// The SQP from q0 (a cold solve: with B = I), ranked; the Hessian of the best is kept.
   LocalRun sqp_from(Search& s, const JointVectord& q0, SolvePath path) noexcept {
     if (!s.warm) state_->sqp.reset_hessian();
-    const LocalRun a = run_sqp(q0, path);
+    LocalRun a = run_sqp(q0, path);
     if (better(a, s.best)) s.best_hessian = state_->sqp.hessian();
     consider(s, a);
     return a;

@@ -288,7 +288,7 @@ class PoseTrajectory {
   }
 
   Limits limits_{};
-  std::array<Piece, kPiecesPerGoal*(kMaxViaPoses + 1)> segments_{};
+  std::array<Piece, std::size_t{kPiecesPerGoal} * (kMaxViaPoses + 1)> segments_{};
   int num_segments_{1};
   Scalar duration_{0};
   Scalar angular_ratio_{0};

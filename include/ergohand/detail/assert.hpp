@@ -29,8 +29,8 @@ namespace ergohand::detail {
 }
 }  // namespace ergohand::detail
 
-#define ERGOHAND_ASSERT(condition, message)                                                  \
-  ((condition) ? static_cast<void>(0)                                                        \
+#define ERGOHAND_ASSERT(condition, message) \
+  ((condition) ? static_cast<void>(0)       \
                : ::ergohand::detail::assertion_failed(#condition, message, __FILE__, __LINE__))
 #else
 #define ERGOHAND_ASSERT(condition, message) static_cast<void>(0)

@@ -81,8 +81,8 @@ inline void evaluate(const D& theta, D& s, D& c) noexcept {
 
 #if defined(__GNUC__)  // GCC and Clang: two lanes per SSE2 (or NEON) register
 #define ERGOHAND_SINCOS_VECTOR 1
-typedef double Double2 __attribute__((vector_size(16)));
-typedef std::uint64_t Uint2 __attribute__((vector_size(16)));
+using Double2 = double __attribute__((vector_size(16)));
+using Uint2 = std::uint64_t __attribute__((vector_size(16)));
 #endif
 }  // namespace sincos_kernel
 

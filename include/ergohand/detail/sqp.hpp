@@ -217,7 +217,8 @@ class Sqp {
   /// ∇f + Σ λ_h ∇h + Σ λ_c ∇c with the QP's multipliers (bounds are linear: left out, they
   /// cancel in the difference).
   template <typename Problem>
-  Vector lagrangian_gradient(const Problem& p, const Vector& g, int me, int mi) const noexcept {
+  [[nodiscard]] Vector lagrangian_gradient(const Problem& p, const Vector& g, int me,
+                                           int mi) const noexcept {
     Vector out = g;
     for (int i = 0; i < me; ++i) out -= u_(i) * p.equality_gradient(i);
     for (int i = 0; i < mi; ++i) out += u_(me + i) * p.inequality_gradient(i);
