@@ -384,6 +384,29 @@ TEST_CASE("listen: a stray datagram far from the stream does not stall it", "[cl
   }
 }
 
+TEST_CASE("listen: poses it cannot map are counted, not dropped silently", "[cli][stream]") {
+  const std::uint16_t port = free_port();
+  auto listen = start_listen(port, {"--count", "1", "--timeout", "10"});
+  xsens::UdpSender tx("127.0.0.1", port);
+  std::vector<std::vector<std::uint8_t>> stream = synthetic_stream(2);
+  // The first pose announces (and holds) 10 body segments only: consistent, but not mappable.
+  xsens::Message partial;
+  partial.header.type = xsens::MessageType::PoseQuaternion;
+  partial.header.sample_counter = 99;
+  partial.header.body_segment_count = 10;
+  partial.poses.resize(10);
+  for (int s = 0; s < 10; ++s) partial.poses[static_cast<std::size_t>(s)].segment_id = s + 1;
+  const std::size_t tpose_parts = synthetic_stream(0).size();
+  for (std::size_t i = 0; i < tpose_parts; ++i) tx.send(stream[i]);
+  for (const auto& d : xsens::encode_message(partial)) tx.send(d);
+  tx.send(stream[tpose_parts]);
+  const Run r = listen->wait();
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(lines_of(r.out).size() == 1);
+  CHECK_THAT(r.err, Catch::Contains("; 1 poses without all 23 body segments"));
+}
+
 TEST_CASE("listen --output leaves an existing file alone until a line is written",
           "[cli][stream][errors]") {
   TempFile output("earlier contents\n");

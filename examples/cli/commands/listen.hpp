@@ -63,7 +63,7 @@ inline int run_listen(const ListenOptions& o) {
   xsens::Reassembler stream(o.character);
   std::optional<xsens::PoseMapper> mapper;
   xsens::MvnPose pose;
-  std::uint64_t printed = 0, before_tpose = 0, bad_tpose = 0;
+  std::uint64_t printed = 0, before_tpose = 0, bad_tpose = 0, partial_body = 0;
   std::string tpose_error;
   Clock::time_point last_sample = Clock::now();
   bool timed_out = false;
@@ -101,8 +101,11 @@ inline int run_listen(const ListenOptions& o) {
       ++before_tpose;
       continue;
     }
-    // The reassembler only completes poses with every body segment.
-    if (!xsens::pose_from_message(*m, pose)) continue;
+    // A header announcing fewer than 23 body segments passes the reassembler's count check.
+    if (!xsens::pose_from_message(*m, pose)) {
+      ++partial_body;
+      continue;
+    }
     const xsens::MappedPose mapped = mapper->map(pose);
     json line;
     line["sample"] = m->header.sample_counter;
@@ -117,6 +120,9 @@ inline int run_listen(const ListenOptions& o) {
   std::ostringstream summary;
   summary << printed << " samples; " << detail::datagram_summary(stream);
   if (before_tpose != 0) summary << "; " << before_tpose << " poses before the first T-pose";
+  if (partial_body != 0)
+    summary << "; " << partial_body << " poses without all " << xsens::kSegmentCount
+            << " body segments";
   if (bad_tpose != 0) summary << "; unusable T-pose: " << tpose_error;
   if (timed_out && (printed == 0 || o.count)) {
     std::ostringstream why;
