@@ -96,6 +96,19 @@ CartesianStated rest_at(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
 
 }  // namespace
 
+TEST_CASE("nearest_sign picks the sign of q nearer the reference, the same rotation",
+          "[trajectory]") {
+  const Eigen::Quaterniond ref(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(2.9, Eigen::Vector3d(1, 2, 3).normalized()));
+  for (const Eigen::Quaterniond& in : {q, Eigen::Quaterniond(-q.coeffs())}) {
+    const Eigen::Quaterniond out = ergohand::detail::nearest_sign(in, ref);
+    CHECK(out.dot(ref) >= 0.0);
+    CHECK(out.angularDistance(in) < 1e-12);
+    CHECK((out.coeffs() == in.coeffs() || out.coeffs() == -in.coeffs()));
+  }
+  CHECK(ergohand::detail::nearest_sign(q, q).coeffs() == q.coeffs());
+}
+
 TEST_CASE("the first sample is the start and the last the target, at rest", "[trajectory]") {
   std::mt19937 rng(1);
   for (int trial = 0; trial < 50; ++trial) {

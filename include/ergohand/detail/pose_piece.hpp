@@ -87,9 +87,7 @@ struct PosePlanner {
   /// Rotation from `from` to `to` in R, with the sign of `to` nearest `from`.
   static Eigen::Quaternion<Scalar> relative(const Eigen::Quaternion<Scalar>& to,
                                             const Eigen::Quaternion<Scalar>& from) noexcept {
-    const Eigen::Quaternion<Scalar> t =
-        to.dot(from) < Scalar(0) ? Eigen::Quaternion<Scalar>(-to.coeffs()) : to;
-    return t * from.conjugate();
+    return nearest_sign(to, from) * from.conjugate();
   }
 
   /// Sample of a segment at its local time tau ≥ 0 (at rest at the goal after its motion).
@@ -159,9 +157,7 @@ struct PosePlanner {
     seg.q_ref = s.orientation;
     seg.p_end = goal.position;
     // The target's sign nearest the start: the shorter rotation, and sign-continuous samples.
-    seg.q_end = goal.orientation.dot(s.orientation) < Scalar(0)
-                    ? Eigen::Quaternion<Scalar>(-goal.orientation.coeffs())
-                    : goal.orientation;
+    seg.q_end = nearest_sign(goal.orientation, s.orientation);
     const Vector3<Scalar> phi_end = log(seg.q_end * s.orientation.conjugate());
     // φ̇(0) = ω and φ̈(0) = ω̇ because the exponential's Jacobian is I at φ = 0. Away from
     // φ = 0 with φ ∦ φ̇, ω̇ gains a term ∝ |φ||φ̇|²: a start with angular motion is checked, and
@@ -221,10 +217,7 @@ struct PosePlanner {
     seg.ang = best;
     seg.q_ref = best_ref;
     // The sign of the target the rotation coordinates arrive at: samples stay sign-continuous.
-    if (goal.orientation.dot(seg.q_ref) < Scalar(0))
-      seg.q_end = Eigen::Quaternion<Scalar>(-goal.orientation.coeffs());
-    else
-      seg.q_end = goal.orientation;
+    seg.q_end = nearest_sign(goal.orientation, seg.q_ref);
     ratio = best_ratio;
     seg.motion = seg.duration = std::max(seg.lin.duration, seg.ang.duration);
     for (AxisGroup<Scalar>* g : {&seg.lin, &seg.ang})

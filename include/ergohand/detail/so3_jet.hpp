@@ -13,6 +13,14 @@
 
 namespace ergohand::detail {
 
+/// q or −q (the same rotation), whichever is nearer `ref` (q·ref ≥ 0): the shorter rotation
+/// between the two, and sign-continuous samples along a path.
+template <typename Scalar>
+[[nodiscard]] Eigen::Quaternion<Scalar> nearest_sign(
+    const Eigen::Quaternion<Scalar>& q, const Eigen::Quaternion<Scalar>& ref) noexcept {
+  return q.dot(ref) < Scalar(0) ? Eigen::Quaternion<Scalar>(-q.coeffs()) : q;
+}
+
 /// f(t0 + h) = c[0] + c[1] h + c[2] h² + c[3] h³ + O(h⁴).
 template <typename Scalar>
 struct Jet {
