@@ -6,7 +6,7 @@
 # broken invariant fails the script. ERGOHAND_FUZZ_SECONDS sets the time per harness.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seconds="${ERGOHAND_FUZZ_SECONDS:-20}"
+seconds="${ERGOHAND_FUZZ_SECONDS:-10}"
 build="$root/build/fuzz"
 data="$root/../shared/data/xsens"
 

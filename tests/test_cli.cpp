@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The `ergohand` command-line tool against its contract (docs/cli.md): the built binary
 // runs as a child process with temporary files for stdin, stdout and stderr.
-#include <ergohand/ergohand.hpp>
+#include <ergohand/core.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/cli_runner.hpp"
 

@@ -3,7 +3,7 @@
 // inputs (one row per case, every command), read errors, request size, duplicate keys,
 // quoting, plausibility ranges, whole answer lines under SIGTERM, determinism, and the
 // documented `status` / `path` values against --help and the library.
-#include <ergohand/ergohand.hpp>
+#include <ergohand/core.hpp>
 #include "../examples/cli/json/fields.hpp"
 #include "../examples/cli/json/parse.hpp"
 #include "../examples/cli/json/write.hpp"
@@ -291,13 +291,7 @@ TEST_CASE("contract: SIGTERM never leaves half an answer on stdout", "[cli][sign
   posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 1);
   posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
   posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  std::vector<std::string> storage{ERGOHAND_CLI_PATH, "solve", "--batch"};
-  std::vector<char*> argv;
-  for (std::string& s : storage) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, ERGOHAND_CLI_PATH, &actions, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = spawn_cli({"solve", "--batch"}, actions);
   close(pipe_fd[1]);
 
   wait_for_handler(pid, SIGTERM);
@@ -334,13 +328,7 @@ TEST_CASE("contract: SIGINT while waiting for the request exits 130 with one lin
   posix_spawn_file_actions_addclose(&actions, in_fd[1]);
   posix_spawn_file_actions_addopen(&actions, 1, out.path().c_str(), O_WRONLY | O_TRUNC, 0);
   posix_spawn_file_actions_addopen(&actions, 2, err.path().c_str(), O_WRONLY | O_TRUNC, 0);
-  std::vector<std::string> storage{ERGOHAND_CLI_PATH, "fk"};
-  std::vector<char*> argv;
-  for (std::string& s : storage) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, ERGOHAND_CLI_PATH, &actions, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = spawn_cli({"fk"}, actions);
   close(in_fd[0]);
   wait_for_handler(pid, SIGINT);
   REQUIRE(kill(pid, SIGINT) == 0);

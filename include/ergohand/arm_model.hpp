@@ -160,6 +160,19 @@ void right_arm_forward(const ArmModel<Scalar>& model, const Eigen::MatrixBase<De
 namespace detail {
 /// Builds ArmModel's derived chain (the one place that writes it).
 struct ArmModelBuilder {
+  /// The DH rows and their cos/sin of α.
+  template <typename Scalar>
+  static void set_chain(ArmModel<Scalar>& m,
+                        const std::array<DHRow<Scalar>, kNumJoints>& table) noexcept {
+    using std::cos;
+    using std::sin;
+    m.dh_ = table;
+    for (std::size_t i = 0; i < m.dh_.size(); ++i) {
+      m.cos_alpha_[i] = cos(m.dh_[i].alpha);
+      m.sin_alpha_[i] = sin(m.dh_[i].alpha);
+    }
+  }
+
   template <typename Scalar>
   static ArmModel<Scalar> build(const Anthropometry<Scalar>& anthropometry, Side side,
                                 JointMap map) {
@@ -170,25 +183,13 @@ struct ArmModelBuilder {
     m.anthropometry = anthropometry;
     const Anthropometry<Scalar> right =
         side == Side::Right ? anthropometry : anthropometry.mirrored();
-    m.dh_ = arm_dh_table(right, map);
-    for (std::size_t i = 0; i < m.dh_.size(); ++i) {
-      using std::cos;
-      using std::sin;
-      m.cos_alpha_[i] = cos(m.dh_[i].alpha);
-      m.sin_alpha_[i] = sin(m.dh_[i].alpha);
-    }
+    set_chain(m, arm_dh_table(right, map));
     // Segment corrections come from the chain at q = 0 without the carrying angle, so that γ
     // shows as a real tilt of the forearm and hand frames.
     ArmModel<Scalar> straight = m;
     Anthropometry<Scalar> no_gamma = right;
     no_gamma.carrying_angle = Scalar(0);
-    straight.dh_ = arm_dh_table(no_gamma, map);
-    for (std::size_t i = 0; i < m.dh_.size(); ++i) {
-      using std::cos;
-      using std::sin;
-      straight.cos_alpha_[i] = cos(straight.dh_[i].alpha);
-      straight.sin_alpha_[i] = sin(straight.dh_[i].alpha);
-    }
+    set_chain(straight, arm_dh_table(no_gamma, map));
     ArmFrames<Scalar> zero;
     detail::right_arm_forward(straight, JointVector<Scalar>::Zero(), zero, false);
     m.corrections_are_permutations_ = true;

@@ -64,6 +64,20 @@ struct Stdin {
   bool closed{false};  ///< start the child with fd 0 closed
 };
 
+/// Starts `ergohand args...` with the file actions `actions` (destroyed here). @return its pid
+inline pid_t spawn_cli(const std::vector<std::string>& args, posix_spawn_file_actions_t& actions) {
+  std::vector<std::string> storage{ERGOHAND_CLI_PATH};
+  storage.insert(storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& s : storage) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, ERGOHAND_CLI_PATH, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(spawned == 0);
+  return pid;
+}
+
 /// Runs `ergohand args...` with `input` on stdin, or the stdin `special` describes.
 inline Run run_cli_with(const std::vector<std::string>& args, const std::string& input,
                         const Stdin& special) {
@@ -77,15 +91,7 @@ inline Run run_cli_with(const std::vector<std::string>& args, const std::string&
         &actions, 0, special.path.empty() ? in.path().c_str() : special.path.c_str(), O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, out.path().c_str(), O_WRONLY | O_TRUNC, 0);
   posix_spawn_file_actions_addopen(&actions, 2, err.path().c_str(), O_WRONLY | O_TRUNC, 0);
-  std::vector<std::string> storage{ERGOHAND_CLI_PATH};
-  storage.insert(storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& s : storage) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, ERGOHAND_CLI_PATH, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  REQUIRE(spawned == 0);
+  const pid_t pid = spawn_cli(args, actions);
   int status = 0;
   REQUIRE(waitpid(pid, &status, 0) == pid);
   Run r;
