@@ -16,6 +16,11 @@ foreach(name IN LISTS ERGOHAND_BENCHMARKS)
   target_link_libraries(${name} PRIVATE ergohand_bench_common benchmark::benchmark)
 endforeach()
 
+# The Panda adapter (examples/panda): FK, IK, one control step; the simulation's real-time ratio.
+if(TARGET ergohand_panda_core)
+  # (panda benchmarks)
+endif()
+
 # Orocos KDL (LGPL, optional): the peer of the kinematics benchmark.
 find_package(orocos_kdl CONFIG QUIET)
 if(orocos_kdl_FOUND)

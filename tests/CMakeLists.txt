@@ -135,6 +135,19 @@ if(ERGOHAND_BUILD_EXAMPLES)
   endforeach()
 endif()
 
+# The Panda adapter (examples/panda): kinematics, IK, controller, checks, motion, backends.
+if(TARGET ergohand_panda_core)
+  set(ERGOHAND_PANDA_TESTS)  # (panda tests)
+  foreach(name IN LISTS ERGOHAND_PANDA_TESTS)
+    add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_panda_core)
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS panda)
+  endforeach()
+  # (panda sim tests)
+  # (panda franka tests)
+  # (panda cli tests)
+endif()
+
 # Catch2 and Eigen precompiled once and shared by the test executables with the same flags
 # (about 1.5-2.5 s less per translation unit; docs/performance.md, "CI build time"). Not
 # shared with test_no_alloc (its eigen_assert must precede Eigen), test_odr (it checks that
