@@ -10,6 +10,7 @@ packages=(
   libcli11-dev                          # the ergohand CLI's command line (header-only)
   libbenchmark-dev                      # benchmarks
   libpugixml-dev                        # Xsens MVNX reader (examples/xsens)
+  libmujoco-dev libqhull-dev            # Panda sim backend (MuJoCo 2.2.2; its CMake target needs qhull's headers)
   clang libclang-rt-14-dev              # libFuzzer harnesses (scripts/fuzz.sh; the runtime)
   clang-format-14 clang-tidy-14         # style checks (scripts/check-style.sh)
 )
