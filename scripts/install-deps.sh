@@ -11,7 +11,7 @@ packages=(
   libbenchmark-dev                      # benchmarks
   libpugixml-dev                        # Xsens MVNX reader (examples/xsens)
   libmujoco-dev libqhull-dev            # Panda sim backend (MuJoCo 2.2.2; its CMake target needs qhull's headers)
-  clang libclang-rt-14-dev              # libFuzzer harnesses (scripts/fuzz.sh; the runtime)
+  clang libclang-rt-14-dev              # the sanitizer suite's compiler; libFuzzer (scripts/fuzz.sh)
   clang-format-14 clang-tidy-14         # style checks (scripts/check-style.sh)
 )
 if [[ -n "${ERGOHAND_EXTRA_PACKAGES:-}" ]]; then

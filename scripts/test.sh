@@ -36,12 +36,14 @@ report_skipped() {
 
 bash "$root/scripts/check-style.sh"  # about half a minute: before the builds
 run_suite release -DCMAKE_BUILD_TYPE=Release -DERGOHAND_BUILD_BENCHMARKS=ON
-# The sanitizer suite compiles with line tables only (-g1: reports keep file:line, and it
-# compiles a quarter faster than -g) and leaves out what is a property of the sources rather
-# than of the build, which the Release suite covers: the package tests, the headers-alone check
-# and the example programs.
+# The sanitizer suite is built by Clang (so CI compiles everything with two compilers; Clang
+# compiles this Debug code about 2.5 times faster than GCC), with line tables only (-g1:
+# reports keep file:line), and leaves out what is a property of the sources rather than of the
+# build, which the Release suite covers: the package tests, the headers-alone check and the
+# example programs.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  run_suite sanitize -DCMAKE_BUILD_TYPE=Debug -DERGOHAND_SANITIZE=address,undefined \
+  run_suite sanitize -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+  -DERGOHAND_SANITIZE=address,undefined \
   -DERGOHAND_BUILD_PACKAGE_TESTS=OFF -DERGOHAND_CHECK_HEADERS_ALONE=OFF \
   -DERGOHAND_BUILD_EXAMPLE_PROGRAMS=OFF -DCMAKE_CXX_FLAGS_DEBUG=-g1
 "$root/build/release/examples/quickstart/ergohand_quickstart" >/dev/null

@@ -225,14 +225,25 @@ TEST_CASE("SolverOptions::thorough adds the AUGLAG attempt and is never worse",
   thorough.max_time_s = patient().max_time_s;
   HandoverOptimizer slow(thorough), fast(patient());
   std::mt19937 rng(5);
+  int auglag_added = 0;
   for (int k = 0; k < 40; ++k) {
     const HandoverProblemd p = test::random_feasible_problem(rng, k).problem;
     const Solution a = slow.solve(p);
     const Solution b = fast.solve(p);
     REQUIRE(a.ok());
     CHECK(a.objective <= b.objective + 1e-9);
-    CHECK(a.evaluations > b.evaluations);  // the AUGLAG attempt ran
+    // The AUGLAG attempt ran: it added evaluations, unless the default options took the
+    // fallback route (stage 4 runs the same AUGLAG attempt when the SQP found nothing
+    // feasible), which makes the two solves identical.
+    if (a.evaluations == b.evaluations) {
+      CHECK(a.attempts == b.attempts);
+      CHECK(a.objective == b.objective);
+    } else {
+      CHECK(a.evaluations > b.evaluations);
+      ++auglag_added;
+    }
   }
+  CHECK(auglag_added >= 30);  // the fallback route is the exception
 }
 
 TEST_CASE("many cold starts (more than 32) are accepted", "[optimizer]") {
