@@ -136,8 +136,9 @@ if(ERGOHAND_BUILD_EXAMPLES)
 endif()
 
 # The Panda adapter (examples/panda): kinematics, IK, controller, checks, motion, backends.
-if(TARGET ergohand_panda_core)
-  set(ERGOHAND_PANDA_TESTS)  # (panda tests)
+# examples/ is added after tests/: the condition cannot be if(TARGET ergohand_panda_core).
+if(ERGOHAND_BUILD_EXAMPLES)
+  set(ERGOHAND_PANDA_TESTS test_handover_target)  # (panda tests)
   foreach(name IN LISTS ERGOHAND_PANDA_TESTS)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_panda_core)

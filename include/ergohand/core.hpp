@@ -12,6 +12,7 @@
 #include <ergohand/costs.hpp>
 #include <ergohand/dh_chain.hpp>
 #include <ergohand/filters.hpp>
+#include <ergohand/handover_target.hpp>
 #include <ergohand/impairment.hpp>
 #include <ergohand/metrics.hpp>
 #include <ergohand/motion_metrics.hpp>

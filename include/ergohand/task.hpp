@@ -131,8 +131,14 @@ struct Task {
   /// [m] minimum horizontal distance of the elbow from the L5/S1 axis (paper: 0.25)
   Scalar d_elbow{Scalar(0.25)};
   /// H_p_obj [m]: the grasped object's centre in the hand frame (origin at the wrist centre,
-  /// aligned with B in N-pose; right hand: +y towards the palm, −z towards the fingers)
+  /// aligned with B in N-pose; right hand: +y towards the palm, −z towards the fingers). The
+  /// optimiser uses only this position.
   Vector3<Scalar> object_in_hand{Vector3<Scalar>::Zero()};
+  /// H_R_obj: the object frame's orientation in the hand frame, a unit quaternion (within
+  /// TaskLimits::kQuaternionTolerance). With object_in_hand it makes the object's full pose
+  /// H_T_obj (object_pose_in_hand() in handover_target.hpp; docs/handover.md §1). Default:
+  /// the object frame is aligned with H.
+  Eigen::Quaternion<Scalar> object_orientation_in_hand{Eigen::Quaternion<Scalar>::Identity()};
 };
 
 using Taskd = Task<double>;
@@ -143,11 +149,13 @@ struct TaskLimits {
   static constexpr double kMaxDistance = 2.0;      ///< [m] largest d_safe and d_elbow
   static constexpr double kMaxExtent = 10.0;       ///< [m] largest |offset| of a face, |equality|
   static constexpr double kMaxObjectInHand = 1.0;  ///< [m] largest ‖object_in_hand‖
+  /// Largest | ‖q‖ − 1 | of object_orientation_in_hand (the trajectory planner's tolerance).
+  static constexpr double kQuaternionTolerance = 1e-3;
 };
 
 /// Checks that the task is usable: a non-empty region whose faces lie within 10 m of B,
-/// finite values, d_safe and d_elbow in [0, 2] m, ‖object_in_hand‖ ≤ 1 m and an equality
-/// value within 10 m (TaskLimits).
+/// finite values, d_safe and d_elbow in [0, 2] m, ‖object_in_hand‖ ≤ 1 m, a unit
+/// object_orientation_in_hand (within 1e-3) and an equality value within 10 m (TaskLimits).
 template <typename Scalar>
 [[nodiscard]] Validation validate(const Task<Scalar>& t) {
   using L = TaskLimits;
@@ -175,6 +183,14 @@ template <typename Scalar>
   if (t.object_in_hand.stableNorm() > Scalar(L::kMaxObjectInHand))
     return {"task.object_in_hand",
             out_of_range("length ", t.object_in_hand.stableNorm(), "[0, 1]")};
+  if (!all_finite(t.object_orientation_in_hand.coeffs()))
+    return {"task.object_in_hand.orientation", "must be finite"};
+  if (!(abs(t.object_orientation_in_hand.norm() - Scalar(1)) <= Scalar(L::kQuaternionTolerance))) {
+    std::ostringstream os;
+    os << "not a unit quaternion (norm " << t.object_orientation_in_hand.norm() << ", tolerance "
+       << L::kQuaternionTolerance << ")";
+    return {"task.object_in_hand.orientation", os.str()};
+  }
   if (t.equality && !isfinite(t.equality->value)) return {"task.equality.value", "must be finite"};
   if (t.equality && abs(t.equality->value) > Scalar(L::kMaxExtent))
     return {"task.equality.value", out_of_range("", t.equality->value, "[-10, 10]")};
