@@ -138,14 +138,37 @@ endif()
 # The Panda adapter (examples/panda): kinematics, IK, controller, checks, motion, backends.
 # examples/ is added after tests/: the condition cannot be if(TARGET ergohand_panda_core).
 if(ERGOHAND_BUILD_EXAMPLES)
-  set(ERGOHAND_PANDA_TESTS test_handover_target)  # (panda tests)
+  set(ERGOHAND_PANDA_TESTS test_handover_target test_panda_controller)  # (panda tests)
   foreach(name IN LISTS ERGOHAND_PANDA_TESTS)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_panda_core)
     catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS panda)
   endforeach()
   # (panda sim tests)
+  find_package(mujoco QUIET)  # the same condition as ergohand_panda_sim (examples/panda)
+  if(mujoco_FOUND)
+    add_executable(test_panda_sim test_panda_sim.cpp)
+    target_include_directories(test_panda_sim PRIVATE ${PROJECT_SOURCE_DIR}/examples/quickstart)
+    target_link_libraries(test_panda_sim PRIVATE ergohand_test_main ergohand_panda_sim
+                                                 ergohand::optimizer)
+    catch_discover_tests(test_panda_sim TEST_PREFIX "test_panda_sim:" PROPERTIES LABELS panda)
+  endif()
   # (panda franka tests)
+  # The franka backend's clean failure without a robot (docs/panda.md §8). examples/panda
+  # finds libfranka the same way; without it one test reports the skip.
+  find_package(Franka 0.9.2 EXACT QUIET)
+  if(Franka_FOUND)
+    add_executable(test_panda_franka test_panda_franka.cpp)
+    target_link_libraries(test_panda_franka PRIVATE ergohand_test_main ergohand_panda_franka)
+    catch_discover_tests(test_panda_franka TEST_PREFIX "test_panda_franka:" PROPERTIES LABELS
+                         panda)
+  else()
+    add_test(NAME test_panda_franka:skipped
+             COMMAND ${CMAKE_COMMAND} -E echo
+                     "SKIPPED: libfranka 0.9.2 not found, the franka backend is not built")
+    set_tests_properties(test_panda_franka:skipped PROPERTIES LABELS panda
+                         SKIP_REGULAR_EXPRESSION "SKIPPED: libfranka")
+  endif()
   # (panda cli tests)
 endif()
 

@@ -11,9 +11,28 @@ target_link_libraries(ergohand_panda_core INTERFACE ergohand::ergohand)
 
 # --- sim: MuJoCo 2.2.2 (Debian libmujoco-dev + libqhull-dev) ---------------------------------
 # (sim section)
+find_package(mujoco QUIET)
+if(mujoco_FOUND)
+  add_library(ergohand_panda_sim STATIC sim/panda_sim.cpp)
+  target_link_libraries(ergohand_panda_sim PUBLIC ergohand_panda_core PRIVATE mujoco::mujoco
+                                                                               ergohand_dev_flags)
+else()
+  message(STATUS "ergohand: MuJoCo not found (libmujoco-dev, libqhull-dev): the sim backend and its tests are skipped")
+endif()
 
 # --- franka: libfranka 0.9.2, optional -------------------------------------------------------
 # (franka section)
+# Only 0.9.2 speaks to the Panda (docs/panda.md §8); its version file accepts any 0.x, hence
+# EXACT. scripts/install-libfranka.sh installs it; pass -DCMAKE_PREFIX_PATH=<its prefix>.
+find_package(Franka 0.9.2 EXACT QUIET)
+if(Franka_FOUND)
+  add_library(ergohand_panda_franka STATIC franka/franka_backend.cpp)
+  target_link_libraries(ergohand_panda_franka PUBLIC ergohand_panda_core PRIVATE Franka::Franka
+                                                                                 ergohand_dev_flags)
+  message(STATUS "ergohand: the franka backend is built against libfranka ${Franka_VERSION} (${Franka_DIR})")
+else()
+  message(STATUS "ergohand: libfranka 0.9.2 not found: the franka backend and its tests are skipped (scripts/install-libfranka.sh, then -DCMAKE_PREFIX_PATH=<prefix>)")
+endif()
 
 # --- The executable ergohand_panda -----------------------------------------------------------
 # (executable section)

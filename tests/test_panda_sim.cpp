@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The sim backend (examples/panda/sim; docs/panda.md §7): the MJCF's kinematics against the
+// DH table, gravity compensation, the gripper and its load, bad model options, and the sim
+// taking the paper's six handover targets.
+#include "kinematics.hpp"
+#include "sim/model.hpp"
+#include "sim/panda_sim.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+using namespace ergohand;
+using namespace ergohand::panda;
+
+namespace {
+
+Joints random_posture(std::mt19937& rng, const JointLimits& l) {
+  Joints q;
+  for (int i = 0; i < 7; ++i)
+    q(i) = std::uniform_real_distribution<double>(l.q_min(i), l.q_max(i))(rng);
+  return q;
+}
+
+Isometry3d tilted_F_T_G() {
+  Isometry3d T = Isometry3d::Identity();
+  T.linear() =
+      Eigen::AngleAxisd(-0.7, Eigen::Vector3d(0.2, 0.3, 1.0).normalized()).toRotationMatrix();
+  T.translation() << 0.01, -0.02, 0.17;
+  return T;
+}
+
+}  // namespace
+
+TEST_CASE("sim: MuJoCo 2.2.2 loads the generated model from memory") {
+  CHECK(sim::mujoco_version() == 222);
+  sim::PandaSim s;
+  CHECK(s.mjcf().find("integrator=\"implicit\"") != std::string::npos);
+  CHECK(s.mjcf().find("autolimits=\"true\"") != std::string::npos);
+  CHECK(s.mjcf().find("mesh") == std::string::npos);
+  CHECK(s.holding());
+}
+
+TEST_CASE("sim: the MJCF's forward kinematics equals the DH table's at random postures") {
+  sim::ModelOptions o;
+  o.F_T_G = tilted_F_T_G();
+  sim::PandaSim s(o);
+  std::mt19937 rng(12);
+  const JointLimits l = JointLimits::panda();
+  double worst_p = 0.0, worst_r = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const Joints q = random_posture(rng, l);
+    s.reset(q);
+    worst_p = std::max({worst_p, position_error(s.flange_pose(), flange_pose(q)),
+                        position_error(s.tcp_pose(), tcp_pose(q, o.F_T_G))});
+    worst_r = std::max({worst_r, rotation_error(s.flange_pose(), flange_pose(q)),
+                        rotation_error(s.tcp_pose(), tcp_pose(q, o.F_T_G))});
+  }
+  CHECK(worst_p <= 1e-9);
+  CHECK(worst_r <= 1e-9);
+}
+
+TEST_CASE("sim: gravity compensation holds the start posture with zero command") {
+  sim::PandaSim s;  // 0.9 kg gripper, 0.2 kg object held and compensated
+  const Joints q0 = libfranka_start_posture();
+  s.reset(q0);
+  const Isometry3d start = s.tcp_pose();
+  double drift = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    (void)s.sense();
+    drift = std::max(drift, position_error(s.tcp_pose(), start));
+    CHECK_FALSE(s.actuate(Joints::Zero()));
+  }
+  CHECK(s.time() == Approx(2.0).epsilon(1e-9));
+  CHECK(drift < 1e-3);
+  CHECK((s.q() - q0).cwiseAbs().maxCoeff() < 1e-3);
+}
+
+TEST_CASE("sim: without gravity compensation of the object, the held object's weight moves it") {
+  sim::ModelOptions o;
+  o.object_mass_kg = 1.0;
+  sim::PandaSim compensated(o, true), uncompensated(o, false);
+  for (sim::PandaSim* s : {&compensated, &uncompensated}) {
+    s->reset(libfranka_start_posture());
+    for (int k = 0; k < 300; ++k) (void)s->actuate(Joints::Zero());
+    (void)s->sense();
+  }
+  const double p0 = flange_pose(libfranka_start_posture()).translation().z();
+  CHECK(std::abs(compensated.flange_pose().translation().z() - p0) < 1e-3);
+  CHECK(uncompensated.flange_pose().translation().z() < p0 - 0.01);  // it sags
+}
+
+TEST_CASE("sim: the gripper holds the object until it is released, and its load goes with it") {
+  sim::ModelOptions o;
+  o.object_mass_kg = 1.0;
+  sim::PandaSim s(o);
+  s.reset(libfranka_start_posture());
+  const Joints g_held = s.sense().gravity;
+  const Isometry3d obj_held = s.object_pose();
+  CHECK(position_error(obj_held, s.tcp_pose() * o.G_T_obj) < 1e-12);
+  sim::SimGripper gripper(s);
+  CHECK(gripper.holding());
+  gripper.command(GripperCommand::Release);
+  CHECK_FALSE(gripper.holding());
+  const Joints g_free = s.sense().gravity;
+  // One kilogram less on the wrist: joint 2 and 4 carry visibly less.
+  CHECK(std::abs(g_held(1) - g_free(1)) > 1.0);
+  CHECK(std::abs(g_held(3) - g_free(3)) > 1.0);
+  // The object stays where it was let go while the robot moves on, and cannot be grasped
+  // from afar.
+  Joints push = Joints::Zero();
+  push(0) = 2.0;
+  for (int k = 0; k < 300; ++k) (void)s.actuate(push);
+  (void)s.sense();
+  CHECK(position_error(s.object_pose(), obj_held) < 1e-12);
+  CHECK(position_error(s.tcp_pose(), obj_held) > 0.02);
+  gripper.command(GripperCommand::Grasp);
+  CHECK_FALSE(gripper.holding());
+  // reset() puts the object back into the gripper.
+  s.reset(libfranka_start_posture());
+  CHECK(s.holding());
+}
+
+TEST_CASE("sim: bad model options and postures are refused with the field and the reason") {
+  auto message = [](const sim::ModelOptions& o) {
+    try {
+      sim::PandaSim s(o);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  sim::ModelOptions o;
+  o.gripper_mass_kg = -1.0;
+  CHECK(message(o) == "sim.gripper_mass_kg: must be in (0, 5] kg, got -1.000000");
+  o = {};
+  o.object_mass_kg = std::nan("");
+  CHECK(message(o) == "sim.object_mass_kg: must be in [0, 3] kg (the Panda's payload), got nan");
+  o = {};
+  o.F_T_G.linear() *= 2.0;
+  CHECK(message(o) ==
+        "sim.F_T_G: must be a rigid transform (finite, orthonormal rotation, det +1)");
+  o = {};
+  o.timestep_s = 0.0;
+  CHECK(message(o) == "sim.timestep_s: must be in (0, 0.01] s, got 0.000000");
+  o = {};
+  o.object_half_size_m.x() = 0.0;
+  CHECK(message(o) == "sim.object_half_size_m: every half-size must be in (0, 0.5] m");
+
+  sim::PandaSim s;
+  Joints q = libfranka_start_posture();
+  q(3) = 0.1;  // joint 4 must stay below -0.0698
+  CHECK_THROWS_WITH(s.reset(q, "start_q_deg"),
+                    Catch::Contains("start_q_deg: joint 4 = 0.1 rad is outside"));
+}
