@@ -1,0 +1,184 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file
+/// The Cartesian impedance law of the Panda adapter (docs/panda.md §4), after libfranka 0.9.2's
+/// examples/cartesian_impedance_control.cpp, extended to track a sampled trajectory:
+///
+///   τ = Jᵀ(−K·e − D·(J·q̇ − ẋ_d) + Λ·a_d) + N·(K_n·(q_n − q) − D_n·q̇) + c
+///
+/// e = (p − p_d; −R·vec(q⁻¹·q_d)) (libfranka's orientation error), ẋ_d = (v_d; ω_d) and
+/// a_d = (a_d; ω̇_d) from the sample, Λ = (J·M⁻¹·Jᵀ)⁻¹ only when the mass matrix M is given
+/// (else no acceleration feed-forward), c the Coriolis torques (C·q̇). Gravity is not part of τ:
+/// the robot (and the sim) compensates it. The null-space projector is the pseudo-inverse one
+/// of franka_ros's cartesian_impedance_example_controller, N = I − Jᵀ·(J·Jᵀ + λ·I)⁻¹·J: a
+/// torque through N makes no Cartesian force (Jᵀ)⁺·τ (up to λ).
+#pragma once
+
+#include <ergohand/trajectory_types.hpp>
+#include <ergohand/types.hpp>
+#include "kinematics.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+namespace ergohand::panda {
+
+using Matrix7 = Eigen::Matrix<double, 7, 7>;
+
+/// Gains of the impedance law. Defaults for handing an object to a person: 1000 N/m and
+/// 50 Nm/rad make the TCP yield about 1 cm to a 10 N pull of the taker (a compliant, not a
+/// rigid hand), a third of libfranka's internal default of 3000 N/m and 300 Nm/rad
+/// (examples_common.cpp), and stiff enough that the feed-forward tracking of a comfort-limited
+/// move stays within millimetres. Damping 2·√K (libfranka's example rule, critical for a unit
+/// mass). Null space: 10 Nm/rad toward the reference posture, 2·√10 Nm·s/rad.
+struct ImpedanceGains {
+  double translational_stiffness{1000.0};            ///< [N/m], every axis of R
+  double rotational_stiffness{50.0};                 ///< [Nm/rad]
+  double translational_damping{63.245553203367585};  ///< [N·s/m] (2·√1000)
+  double rotational_damping{14.142135623730951};     ///< [Nm·s/rad] (2·√50)
+  double nullspace_stiffness{10.0};                  ///< [Nm/rad]
+  double nullspace_damping{6.324555320336759};       ///< [Nm·s/rad] (2·√10)
+  double regularisation{1e-6};  ///< λ in (J·Jᵀ + λ·I)⁻¹ and in Λ's inverse [m², 1/kg]
+
+  /// libfranka's example: 150 N/m, 10 Nm/rad, damping 2·√K, no null-space term.
+  [[nodiscard]] static ImpedanceGains libfranka_example() {
+    ImpedanceGains g;
+    g.translational_stiffness = 150.0;
+    g.rotational_stiffness = 10.0;
+    g.translational_damping = 2.0 * std::sqrt(150.0);
+    g.rotational_damping = 2.0 * std::sqrt(10.0);
+    g.nullspace_stiffness = 0.0;
+    g.nullspace_damping = 0.0;
+    return g;
+  }
+};
+
+/// Throws Error("gains.<field>", …) unless every gain is finite and ≥ 0 (λ > 0). Setup time.
+inline void validate(const ImpedanceGains& g) {
+  const std::pair<const char*, double> fields[] = {
+      {"translational_stiffness", g.translational_stiffness},
+      {"rotational_stiffness", g.rotational_stiffness},
+      {"translational_damping", g.translational_damping},
+      {"rotational_damping", g.rotational_damping},
+      {"nullspace_stiffness", g.nullspace_stiffness},
+      {"nullspace_damping", g.nullspace_damping}};
+  for (const auto& [name, v] : fields)
+    if (!std::isfinite(v) || v < 0.0)
+      throw Error(std::string("gains.") + name,
+                  "must be a finite number >= 0, got " + std::to_string(v));
+  if (!std::isfinite(g.regularisation) || !(g.regularisation > 0.0))
+    throw Error("gains.regularisation",
+                "must be a finite number > 0, got " + std::to_string(g.regularisation));
+}
+
+/// What one step computed.
+struct ImpedanceOutput {
+  Joints tau{Joints::Zero()};            ///< commanded torque without gravity [Nm]
+  Joints tau_task{Joints::Zero()};       ///< Jᵀ·F part [Nm]
+  Joints tau_nullspace{Joints::Zero()};  ///< N·(…) part [Nm]
+  Vector6 error{Vector6::Zero()};        ///< e (position [m]; orientation, libfranka's) in R
+  Vector6 wrench{Vector6::Zero()};  ///< F = −K·e − D·(J·q̇ − ẋ_d) + Λ·a_d [N; Nm], in R
+};
+
+/// libfranka's orientation error: −R·vec(q⁻¹·q_d), with q_d's sign chosen nearest to q.
+/// Small errors: −½ of the rotation vector from the measured to the desired orientation, in R.
+/// Real-time: yes.
+[[nodiscard]] inline Eigen::Vector3d orientation_error(const Eigen::Matrix3d& R,
+                                                       const Eigen::Quaterniond& q_d) noexcept {
+  Eigen::Quaterniond q(R);
+  if (q_d.coeffs().dot(q.coeffs()) < 0.0) q.coeffs() = -q.coeffs();
+  const Eigen::Quaterniond e = q.inverse() * q_d;
+  return -(R * e.vec());
+}
+
+/// One step of the law with everything given: the measured TCP pose R_T_G and Jacobian J
+/// (kinematics.hpp), q, q̇ [rad, rad/s], the desired sample, the null-space reference q_n
+/// [rad], the Coriolis torques c [Nm] and, optionally, the mass matrix M (nullptr: no
+/// acceleration feed-forward). Real-time: yes (noexcept, no allocation).
+inline void impedance_step(const ImpedanceGains& g, const Isometry3d& R_T_G, const Jacobian& J,
+                           const Joints& q, const Joints& dq, const TrajectorySample<double>& d,
+                           const Joints& q_n, const Joints& coriolis, const Matrix7* mass,
+                           ImpedanceOutput& out) noexcept {
+  out.error.head<3>() = R_T_G.translation() - d.pose.topRightCorner<3, 1>();
+  Eigen::Quaterniond q_d(Eigen::Matrix3d(d.pose.topLeftCorner<3, 3>()));
+  out.error.tail<3>() = orientation_error(R_T_G.linear(), q_d);
+  Vector6 xdot_d;
+  xdot_d << d.velocity, d.angular_velocity;
+  const Vector6 twist_error = J * dq - xdot_d;
+  out.wrench.head<3>() = -g.translational_stiffness * out.error.head<3>() -
+                         g.translational_damping * twist_error.head<3>();
+  out.wrench.tail<3>() =
+      -g.rotational_stiffness * out.error.tail<3>() - g.rotational_damping * twist_error.tail<3>();
+  if (mass != nullptr) {
+    Vector6 a_d;
+    a_d << d.acceleration, d.angular_acceleration;
+    const Eigen::Matrix<double, 7, 6> MinvJt = mass->llt().solve(J.transpose());
+    Eigen::Matrix<double, 6, 6> Linv = J * MinvJt;
+    Linv.diagonal().array() += g.regularisation;
+    out.wrench += Linv.ldlt().solve(a_d);
+  }
+  out.tau_task = J.transpose() * out.wrench;
+  Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
+  JJt.diagonal().array() += g.regularisation;
+  const Joints tau0 = g.nullspace_stiffness * (q_n - q) - g.nullspace_damping * dq;
+  const Vector6 y = JJt.ldlt().solve(J * tau0);
+  out.tau_nullspace = tau0 - J.transpose() * y;
+  out.tau = out.tau_task + out.tau_nullspace + coriolis;
+}
+
+/// The law with the Panda's kinematics: FK and Jacobian of G from q and F_T_G. Torques are
+/// clipped to ±tau_max when `saturate` (the sim's actuators are limited the same way).
+class ImpedanceController {
+ public:
+  /// @throws Error for invalid gains (validate) or a non-finite F_T_G (field "F_T_G").
+  explicit ImpedanceController(const ImpedanceGains& gains = {},
+                               const Isometry3d& F_T_G = default_F_T_G(),
+                               const JointLimits& limits = JointLimits::panda(),
+                               bool saturate = true)
+      : gains_(gains), F_T_G_(F_T_G), limits_(limits), saturate_(saturate) {
+    validate(gains_);
+    if (!F_T_G_.matrix().allFinite()) throw Error("F_T_G", "must be finite");
+  }
+
+  /// One control step. Returns the torque [Nm] (without gravity); `out` has the parts.
+  /// Real-time: yes (noexcept, no allocation).
+  const Joints& step(const Joints& q, const Joints& dq, const TrajectorySample<double>& desired,
+                     const Joints& q_n, const Joints& coriolis, const Matrix7* mass,
+                     ImpedanceOutput& out) noexcept {
+    tcp_pose_and_jacobian(q, F_T_G_, R_T_G_, J_);
+    impedance_step(gains_, R_T_G_, J_, q, dq, desired, q_n, coriolis, mass, out);
+    saturated_ = false;
+    if (saturate_) {
+      for (int i = 0; i < 7; ++i) {
+        const double c = std::clamp(out.tau(i), -limits_.tau_max(i), limits_.tau_max(i));
+        saturated_ = saturated_ || c != out.tau(i);
+        out.tau(i) = c;
+      }
+    }
+    return out.tau;
+  }
+
+  /// The TCP pose and Jacobian of the last step.
+  [[nodiscard]] const Isometry3d& R_T_G() const noexcept { return R_T_G_; }
+  [[nodiscard]] const Jacobian& jacobian() const noexcept { return J_; }
+  /// True when the last step clipped a torque.
+  [[nodiscard]] bool saturated() const noexcept { return saturated_; }
+  [[nodiscard]] const ImpedanceGains& gains() const noexcept { return gains_; }
+  [[nodiscard]] const Isometry3d& F_T_G() const noexcept { return F_T_G_; }
+
+ private:
+  ImpedanceGains gains_;
+  Isometry3d F_T_G_;
+  JointLimits limits_;
+  bool saturate_;
+  Isometry3d R_T_G_{Isometry3d::Identity()};
+  Jacobian J_{Jacobian::Zero()};
+  bool saturated_{false};
+};
+
+}  // namespace ergohand::panda
