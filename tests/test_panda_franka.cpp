@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The franka backend (examples/panda/franka, docs/panda.md §8), without a robot: every bad
+// option is refused with its field, and a run against 127.0.0.1 (no robot there) ends cleanly
+// in well under 5 s with status aborted and a message naming the connection; nothing moves.
+#include "franka/franka_backend.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#ifdef ERGOHAND_PANDA_PATH
+#include "helpers/cli_runner.hpp"
+#endif
+
+namespace {
+
+using ergohand::Error;
+using ergohand::Isometry3d;
+using namespace ergohand::panda;
+
+/// Holds the start pose for `n` cycles; counts the calls.
+class HoldSource final : public CommandSource {
+ public:
+  StartResult begin(const RobotState& start) override {
+    ++begun;
+    pose = start.R_T_G;
+    return {};
+  }
+  void next(const RobotState& state, Command& out) noexcept override {
+    ++calls;
+    out.sample.pose = pose.matrix();
+    out.finished = state.t_s >= 0.01;
+  }
+  int begun{0};
+  long calls{0};
+  Isometry3d pose{Isometry3d::Identity()};
+};
+
+class CountingLog final : public CycleLog {
+ public:
+  void record(const CycleRecord&) override { ++records; }
+  long records{0};
+};
+
+FrankaOptions valid() {
+  FrankaOptions o;
+  o.host = "127.0.0.1";
+  return o;
+}
+
+/// The Error's field and message for options `o`.
+std::string refusal(const FrankaOptions& o, std::string* field) {
+  try {
+    validate(o);
+  } catch (const Error& e) {
+    *field = e.field();
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+}  // namespace
+
+TEST_CASE("franka options: the defaults with a host are valid, and the backend keeps them") {
+  REQUIRE_NOTHROW(validate(valid()));
+  const FrankaBackend backend(valid());
+  CHECK(backend.options().host == "127.0.0.1");
+  CHECK(backend.options().limit_rate);
+  CHECK(backend.options().cutoff_frequency_hz == 100.0);
+  CHECK_FALSE(backend.options().automatic_error_recovery);
+  CHECK(backend.options().enforce_realtime);
+}
+
+TEST_CASE("franka options: every bad option is refused with its field") {
+  FrankaOptions o = valid();
+  std::string expected_field, expected_text;
+  SECTION("no host") {
+    o.host.clear();
+    expected_field = "host";
+    expected_text = "host: is empty: give the robot's IP address or host name (--host ADDR)";
+  }
+  SECTION("a host with white space") {
+    o.host = "172.16.0.2 ";
+    expected_field = "host";
+    expected_text = "contains white space";
+  }
+  SECTION("F_T_G not a rigid transform") {
+    o.F_T_G.linear()(0, 0) = 2.0;
+    expected_field = "F_T_G";
+    expected_text = "F_T_G: must be a finite proper rigid transform";
+  }
+  SECTION("F_T_G with NaN") {
+    o.F_T_G.translation().x() = std::numeric_limits<double>::quiet_NaN();
+    expected_field = "F_T_G";
+    expected_text = "finite proper rigid transform";
+  }
+  SECTION("F_T_G a reflection") {
+    o.F_T_G.linear()(2, 2) = -1.0;
+    expected_field = "F_T_G";
+    expected_text = "det +1";
+  }
+  SECTION("cutoff below 1 Hz") {
+    o.cutoff_frequency_hz = 0.5;
+    expected_field = "cutoff_frequency_hz";
+    expected_text = "cutoff_frequency_hz: must be in [1, 1000] Hz";
+  }
+  SECTION("cutoff above 1000 Hz") {
+    o.cutoff_frequency_hz = 1500.0;
+    expected_field = "cutoff_frequency_hz";
+    expected_text = "got 1500";
+  }
+  SECTION("cutoff NaN") {
+    o.cutoff_frequency_hz = std::numeric_limits<double>::quiet_NaN();
+    expected_field = "cutoff_frequency_hz";
+    expected_text = "must be in [1, 1000] Hz";
+  }
+  SECTION("translational stiffness above 3000 N/m") {
+    o.cartesian_stiffness[1] = 3500.0;
+    expected_field = "cartesian_stiffness[1]";
+    expected_text = "cartesian_stiffness[1]: must be in [10, 3000] N/m";
+  }
+  SECTION("rotational stiffness below 1 Nm/rad") {
+    o.cartesian_stiffness[5] = 0.5;
+    expected_field = "cartesian_stiffness[5]";
+    expected_text = "must be in [1, 300] Nm/rad";
+  }
+  SECTION("a torque threshold of zero") {
+    o.collision.lower_torque_nm[3] = 0.0;
+    expected_field = "collision.lower_torque_nm[3]";
+    expected_text = "must be a finite positive threshold [Nm]";
+  }
+  SECTION("an upper torque threshold below the lower") {
+    o.collision.upper_torque_nm[6] = 5.0;
+    expected_field = "collision.upper_torque_nm[6]";
+    expected_text = "must be finite and at least the lower threshold 12";
+  }
+  SECTION("an upper force threshold that is infinite") {
+    o.collision.upper_force[2] = std::numeric_limits<double>::infinity();
+    expected_field = "collision.upper_force[2]";
+    expected_text = "at least the lower threshold";
+  }
+  SECTION("a negative force threshold") {
+    o.collision.lower_force[0] = -1.0;
+    expected_field = "collision.lower_force[0]";
+    expected_text = "[N or Nm], got -1";
+  }
+  std::string field;
+  const std::string text = refusal(o, &field);
+  CHECK(field == expected_field);
+  CHECK_THAT(text, Catch::Matchers::Contains(expected_text));
+  CHECK_THROWS_AS(FrankaBackend(o), Error);
+}
+
+TEST_CASE("franka backend: no robot at 127.0.0.1 ends the run cleanly, aborted, naming it") {
+  FrankaOptions o = valid();
+  FrankaBackend backend(o);
+  HoldSource source;
+  CountingLog log;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunSummary s = backend.run(source, &log);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(s.message);
+  CHECK(s.status == RunStatus::Aborted);
+  CHECK(std::string(to_string(s.status)) == "aborted");
+  CHECK_THAT(s.message, Catch::Matchers::StartsWith(
+                            "franka: connecting to the robot at 127.0.0.1 failed: network: "));
+  CHECK_THAT(s.message, Catch::Matchers::Contains("Connection to FCI refused"));
+  CHECK(elapsed < 5.0);
+  // Nothing was planned, sent or logged.
+  CHECK(source.begun == 0);
+  CHECK(source.calls == 0);
+  CHECK(log.records == 0);
+  CHECK(s.cycles == 0);
+  CHECK(std::isnan(s.final_position_error_m));
+}
+
+TEST_CASE("franka backend: an address that does not resolve is a clean failure too") {
+  FrankaOptions o = valid();
+  o.host = "no-such-robot.invalid";  // RFC 6761: .invalid never resolves
+  FrankaBackend backend(o);
+  HoldSource source;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunSummary s = backend.run(source, nullptr);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(s.message);
+  CHECK(s.status == RunStatus::Aborted);
+  CHECK_THAT(s.message, Catch::Matchers::StartsWith(
+                            "franka: connecting to the robot at no-such-robot.invalid failed: "));
+  CHECK(elapsed < 5.0);
+  CHECK(source.begun == 0);
+}
