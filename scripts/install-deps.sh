@@ -11,6 +11,7 @@ packages=(
   libbenchmark-dev                      # benchmarks
   libpugixml-dev                        # Xsens MVNX reader (examples/xsens)
   libmujoco-dev libqhull-dev            # Panda sim backend (MuJoCo 2.2.2; its CMake target needs qhull's headers)
+  libpoco-dev                           # libfranka 0.9.2's dependency (scripts/install-libfranka.sh)
   clang libclang-rt-14-dev              # the sanitizer suite's compiler; libFuzzer (scripts/fuzz.sh)
   clang-format-14 clang-tidy-14         # style checks (scripts/check-style.sh)
 )

@@ -35,7 +35,18 @@ report_skipped() {
 }
 
 bash "$root/scripts/check-style.sh"  # about half a minute: before the builds
-run_suite release -DCMAKE_BUILD_TYPE=Release -DERGOHAND_BUILD_BENCHMARKS=ON
+# The franka backend needs libfranka 0.9.2: built from the vendored source into a cache that
+# later runs reuse (scripts/install-libfranka.sh; docs/panda.md §8), for the Release suite only.
+franka_args=()
+franka_tarball="$root/../shared/vendor/libfranka-0.9.2.tar.gz"
+if [[ -f "$franka_tarball" ]]; then
+  franka_prefix="${XDG_CACHE_HOME:-$HOME/.cache}/ergohand/libfranka-0.9.2"
+  bash "$root/scripts/install-libfranka.sh" "$franka_tarball" "$franka_prefix"
+  franka_args=(-DCMAKE_PREFIX_PATH="$franka_prefix")
+else
+  echo "=== ergohand: no libfranka 0.9.2 source ($franka_tarball): the franka backend is skipped ==="
+fi
+run_suite release -DCMAKE_BUILD_TYPE=Release -DERGOHAND_BUILD_BENCHMARKS=ON "${franka_args[@]}"
 # The sanitizer suite is built by Clang (so CI compiles everything with two compilers; Clang
 # compiles this Debug code about 2.5 times faster than GCC), with line tables only (-g1:
 # reports keep file:line), and leaves out what is a property of the sources rather than of the
