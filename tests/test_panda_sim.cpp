@@ -2,9 +2,11 @@
 // The sim backend (examples/panda/sim; docs/panda.md §7): the MJCF's kinematics against the
 // DH table, gravity compensation, the gripper and its load, bad model options, and the sim
 // taking the paper's six handover targets.
+#include <ergohand/trajectory.hpp>
 #include "kinematics.hpp"
 #include "sim/model.hpp"
 #include "sim/panda_sim.hpp"
+#include "sim/sim_backend.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -154,4 +156,132 @@ TEST_CASE("sim: bad model options and postures are refused with the field and th
   q(3) = 0.1;  // joint 4 must stay below -0.0698
   CHECK_THROWS_WITH(s.reset(q, "start_q_deg"),
                     Catch::Contains("start_q_deg: joint 4 = 0.1 rad is outside"));
+}
+
+namespace {
+
+/// A line from the start pose to `offset`·start (in R), planned with ergohand's trajectory
+/// planner under `limits`, then `hold_s` at the target; the last command ends the hold.
+class LineSource final : public CommandSource {
+ public:
+  LineSource(const Isometry3d& move, const CartesianLimitsd& limits, double hold_s)
+      : move_(move), limits_(limits), hold_s_(hold_s) {}
+  StartResult begin(const RobotState& start) override {
+    CartesianStated s;
+    s.position = start.R_T_G.translation();
+    s.orientation = Eigen::Quaterniond(start.R_T_G.linear());
+    target_ = move_ * start.R_T_G;
+    CartesianPosed t;
+    t.position = target_.translation();
+    t.orientation = Eigen::Quaterniond(target_.linear());
+    const PlanResult r = PoseTrajectoryd::plan(trajectory_, s, t, limits_);
+    return {r.ok(), r.error.message()};
+  }
+  void next(const RobotState& state, Command& out) noexcept override {
+    trajectory_.sample(state.t_s, out.sample);
+    out.phase = state.t_s < trajectory_.duration() ? Phase::Approach : Phase::Hold;
+    out.end_of_hold = state.t_s + 0.5e-3 >= trajectory_.duration() + hold_s_;
+    out.finished = out.end_of_hold;
+  }
+  [[nodiscard]] const Isometry3d& target() const { return target_; }
+  [[nodiscard]] double duration() const { return trajectory_.duration(); }
+
+ private:
+  Isometry3d move_;
+  CartesianLimitsd limits_;
+  double hold_s_;
+  Isometry3d target_{Isometry3d::Identity()};
+  PoseTrajectoryd trajectory_;
+};
+
+struct CountingLog final : CycleLog {
+  long n = 0;
+  double max_tau = 0.0;
+  void record(const CycleRecord& r) override {
+    ++n;
+    max_tau = std::max(max_tau, r.tau.cwiseAbs().maxCoeff());
+  }
+};
+
+Isometry3d offset(double dx, double dy, double dz, double angle_z) {
+  Isometry3d T = Isometry3d::Identity();
+  T.translation() << dx, dy, dz;
+  T.linear() = Eigen::AngleAxisd(angle_z, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+}  // namespace
+
+TEST_CASE("sim: the impedance law in the loop tracks a line and holds the target") {
+  sim::SimBackend backend;
+  // Translate 20 cm and turn 30° about R's z, under the comfort limits; hold 1 s.
+  LineSource source(offset(0.10, 0.15, -0.10, 0.5), CartesianLimitsd::comfort(), 1.0);
+  CountingLog log;
+  const RunSummary s = backend.run(source, &log);
+  INFO(s.message);
+  CHECK(s.status == RunStatus::Reached);
+  CHECK(s.limit_violations == 0);
+  CHECK(s.final_position_error_m <= 2e-3);
+  CHECK(s.final_rotation_error_deg <= 1.0);
+  CHECK(s.max_tracking_error_m <= 0.02);
+  CHECK(s.cycles == log.n);
+  CHECK(log.max_tau > 0.1);  // the law did work
+  CHECK(s.duration_s == Approx(source.duration() + 1.0).margin(2e-3));
+  CHECK(s.max_commanded.v <= CartesianLimitsd::comfort().velocity * 1.001);
+  // The measured end pose is the simulated robot's own (MuJoCo), not the command.
+  CHECK(position_error(backend.plant().tcp_pose(), source.target()) <= 2e-3);
+  CHECK(backend.last_run().real_time_ratio > 1.0);
+  CHECK(backend.plant().holding());
+}
+
+TEST_CASE("sim: a source that refuses to start is unreachable; a broken rule is rejected") {
+  sim::SimBackend backend;
+  struct Refusing final : CommandSource {
+    StartResult begin(const RobotState&) override { return {false, "target: out of reach"}; }
+    void next(const RobotState&, Command&) noexcept override {}
+  } refusing;
+  const RunSummary u = backend.run(refusing, nullptr);
+  CHECK(u.status == RunStatus::Unreachable);
+  CHECK(u.message == "target: out of reach");
+  CHECK(u.cycles == 0);
+
+  // A first command 5 cm away from the start pose breaks the start-pose and velocity rules.
+  LineSource jump(offset(0.05, 0, 0, 0), CartesianLimitsd::comfort(), 0.1);
+  struct Shifted final : CommandSource {
+    LineSource* inner;
+    explicit Shifted(LineSource* s) : inner(s) {}
+    StartResult begin(const RobotState& st) override { return inner->begin(st); }
+    void next(const RobotState& st, Command& out) noexcept override {
+      inner->next(st, out);
+      out.sample.pose(0, 3) += 0.05;
+    }
+  } shifted(&jump);
+  const RunSummary r = backend.run(shifted, nullptr);
+  CHECK(r.status == RunStatus::Rejected);
+  CHECK(r.limit_violations >= 2);
+  CHECK_THAT(r.message, Catch::Contains("start_pose"));
+}
+
+TEST_CASE("sim: a source that never finishes is aborted at max_duration_s") {
+  sim::SimOptions o;
+  o.max_duration_s = 0.05;
+  sim::SimBackend backend(o);
+  struct Forever final : CommandSource {
+    Isometry3d start{Isometry3d::Identity()};
+    StartResult begin(const RobotState& st) override {
+      start = st.R_T_G;
+      return {};
+    }
+    void next(const RobotState&, Command& out) noexcept override {
+      out.sample.pose = start.matrix();
+    }
+  } forever;
+  const RunSummary r = backend.run(forever, nullptr);
+  CHECK(r.status == RunStatus::Aborted);
+  CHECK(r.cycles == 50);
+  CHECK_THAT(r.message, Catch::Contains("did not finish within"));
+
+  sim::SimOptions bad;
+  bad.start_q(5) = -0.5;  // joint 6's lower limit is -0.0175 rad
+  CHECK_THROWS_WITH(sim::SimBackend(bad), Catch::StartsWith("start_q: joint 6 = -0.5 rad"));
 }

@@ -13,7 +13,7 @@ target_link_libraries(ergohand_panda_core INTERFACE ergohand::ergohand)
 # (sim section)
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
-  add_library(ergohand_panda_sim STATIC sim/panda_sim.cpp)
+  add_library(ergohand_panda_sim STATIC sim/panda_sim.cpp sim/sim_backend.cpp)
   target_link_libraries(ergohand_panda_sim PUBLIC ergohand_panda_core PRIVATE mujoco::mujoco
                                                                                ergohand_dev_flags)
 else()

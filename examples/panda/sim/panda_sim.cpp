@@ -69,6 +69,7 @@ struct PandaSim::Impl {
   Joints tau{Joints::Zero()};
   JointLimits limits{JointLimits::panda()};
   std::array<mjtNum, 3 * 7> jacp{};
+  std::array<mjtNum, 7 * 7> full_mass{};
 
   ~Impl() {
     if (d != nullptr) mj_deleteData(d);
@@ -166,6 +167,8 @@ const Dynamics& PandaSim::sense() noexcept {
   if (s.holding && s.object_body >= 0) s.add_gravity(s.object_body, g_object);
   for (int i = 0; i < 7; ++i) s.dyn.coriolis(i) = s.d->qfrc_bias[i] - g_all(i) - g_object(i);
   s.dyn.gravity = s.compensate_object ? Joints(g_all + g_object) : g_all;
+  mj_fullM(s.m, s.full_mass.data(), s.d->qM);  // row-major; M is symmetric
+  s.dyn.mass = Eigen::Map<const Eigen::Matrix<double, 7, 7, Eigen::RowMajor>>(s.full_mass.data());
   s.update_mocap();
   s.sensed = true;
   return s.dyn;
@@ -235,6 +238,12 @@ bool PandaSim::grasp() noexcept {
 }
 
 bool PandaSim::holding() const noexcept { return impl_->holding; }
+
+long PandaSim::warnings() const noexcept {
+  long n = 0;
+  for (const mjWarningStat& w : impl_->d->warning) n += w.number;
+  return n;
+}
 
 const ModelOptions& PandaSim::options() const noexcept { return impl_->options; }
 

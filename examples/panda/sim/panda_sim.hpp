@@ -28,6 +28,8 @@ namespace ergohand::panda::sim {
 struct Dynamics {
   Joints gravity{Joints::Zero()};   ///< compensated gravity torque (what the robot adds)
   Joints coriolis{Joints::Zero()};  ///< C(q, q̇)·q̇ (libfranka's Model::coriolis)
+  /// Joint-space mass matrix M(q) [kg·m²], with the armature (libfranka's Model::mass).
+  Eigen::Matrix<double, 7, 7> mass{Eigen::Matrix<double, 7, 7>::Identity()};
 };
 
 /// A simulated Panda with a gripper. Not copyable; movable.
@@ -71,6 +73,9 @@ class PandaSim {
   /// Returns whether it holds the object afterwards.
   bool grasp() noexcept;
   [[nodiscard]] bool holding() const noexcept;
+
+  /// MuJoCo warnings since reset() (a diverging simulation: bad qacc, NaN). Real-time: yes.
+  [[nodiscard]] long warnings() const noexcept;
 
   [[nodiscard]] const ModelOptions& options() const noexcept;
   /// The MJCF the model was built from.
