@@ -4,12 +4,21 @@
 // in well under 5 s with status aborted and a message naming the connection; nothing moves.
 #include "franka/franka_backend.hpp"
 
+#include <arpa/inet.h>
 #include <catch2/catch.hpp>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #ifdef ERGOHAND_PANDA_PATH
@@ -45,6 +54,104 @@ class CountingLog final : public CycleLog {
   void record(const CycleRecord&) override { ++records; }
   long records{0};
 };
+
+/// A stand-in for the robot's command server (TCP port 1337 of `address`, libfranka 0.9.2's
+/// research_interface: packed 12-byte header {command, command_id, size}, then the payload).
+/// It accepts one connection, reads the Connect request (header + version u16 + udp_port u16)
+/// and answers as `mode` says. Each test uses its own loopback address, so that ctest can run
+/// them in parallel.
+class FakeCommandServer {
+ public:
+  enum class Mode { RefuseVersion, AcceptButSendNoState };
+
+  FakeCommandServer(const char* address, Mode mode) : mode_(mode) {
+    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    REQUIRE(fd_ >= 0);
+    const int one = 1;
+    ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(1337);
+    REQUIRE(::inet_pton(AF_INET, address, &a.sin_addr) == 1);
+    if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
+      FAIL("bind " << address << ":1337: " << std::strerror(errno));
+    REQUIRE(::listen(fd_, 1) == 0);
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~FakeCommandServer() {
+    stop_ = true;
+    thread_.join();
+    ::close(fd_);
+  }
+  FakeCommandServer(const FakeCommandServer&) = delete;
+  FakeCommandServer& operator=(const FakeCommandServer&) = delete;
+
+  /// The version the client announced in its Connect request (0 before it).
+  [[nodiscard]] std::uint16_t client_version() const noexcept { return client_version_; }
+  /// True once the Connect response was written.
+  [[nodiscard]] bool answered() const noexcept { return answered_; }
+
+ private:
+  bool wait_readable(int fd) const {
+    pollfd p{fd, POLLIN, 0};
+    while (!stop_) {
+      if (::poll(&p, 1, 20) > 0) return true;
+    }
+    return false;
+  }
+  void serve() {
+    if (!wait_readable(fd_)) return;
+    const int c = ::accept(fd_, nullptr, nullptr);
+    if (c < 0) return;
+    unsigned char request[16];
+    std::size_t got = 0;
+    while (got < sizeof request && wait_readable(c)) {
+      const ssize_t n = ::read(c, request + got, sizeof request - got);
+      if (n <= 0) break;
+      got += static_cast<std::size_t>(n);
+    }
+    if (got == sizeof request) {
+      std::uint32_t command_id = 0;
+      std::memcpy(&command_id, request + 4, 4);
+      std::uint16_t version = 0;
+      std::memcpy(&version, request + 12, 2);
+      client_version_ = version;
+      // Connect response: header {kConnect = 0, id, size 15}, status u8, version u16.
+      unsigned char response[15] = {};
+      const std::uint32_t size = sizeof response;
+      std::memcpy(response + 4, &command_id, 4);
+      std::memcpy(response + 8, &size, 4);
+      response[12] = mode_ == Mode::RefuseVersion ? 1 : 0;  // 1: kIncompatibleLibraryVersion
+      const std::uint16_t server_version = mode_ == Mode::RefuseVersion ? 4 : 5;
+      std::memcpy(response + 13, &server_version, 2);
+      answered_ = ::write(c, response, sizeof response) == static_cast<ssize_t>(sizeof response);
+      // Then no robot state on UDP: hold the connection until the client gives up.
+      while (wait_readable(c)) {
+        unsigned char sink[64];
+        if (::read(c, sink, sizeof sink) <= 0) break;
+      }
+    }
+    ::close(c);
+  }
+
+  int fd_{-1};
+  Mode mode_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint16_t> client_version_{0};
+  std::atomic<bool> answered_{false};
+  std::thread thread_;
+};
+
+/// Runs a HoldSource on `host`; the summary and the wall time [s].
+RunSummary run_against(const std::string& host, double* elapsed, HoldSource* source) {
+  FrankaOptions o;
+  o.host = host;
+  FrankaBackend backend(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  RunSummary s = backend.run(*source, nullptr);
+  *elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
 
 FrankaOptions valid() {
   FrankaOptions o;
@@ -180,18 +287,44 @@ TEST_CASE("franka backend: no robot at 127.0.0.1 ends the run cleanly, aborted, 
 }
 
 TEST_CASE("franka backend: an address that does not resolve is a clean failure too") {
-  FrankaOptions o = valid();
-  o.host = "no-such-robot.invalid";  // RFC 6761: .invalid never resolves
-  FrankaBackend backend(o);
   HoldSource source;
-  const auto t0 = std::chrono::steady_clock::now();
-  const RunSummary s = backend.run(source, nullptr);
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double elapsed = 0.0;  // the resolver's time, not checked: it depends on the machine's DNS
+  const RunSummary s = run_against("no-such-robot.invalid", &elapsed, &source);  // RFC 6761
   INFO(s.message);
   CHECK(s.status == RunStatus::Aborted);
   CHECK_THAT(s.message, Catch::Matchers::StartsWith(
                             "franka: connecting to the robot at no-such-robot.invalid failed: "));
+  CHECK(source.begun == 0);
+}
+
+TEST_CASE("franka backend: a robot with another server version is refused, naming the versions") {
+  FakeCommandServer server("127.0.0.2", FakeCommandServer::Mode::RefuseVersion);
+  HoldSource source;
+  double elapsed = 0.0;
+  const RunSummary s = run_against("127.0.0.2", &elapsed, &source);
+  INFO(s.message);
+  CHECK(server.client_version() == 5);  // libfranka 0.9.2 speaks research interface 5
+  CHECK(server.answered());
+  CHECK(s.status == RunStatus::Aborted);
+  CHECK_THAT(s.message,
+             Catch::Matchers::StartsWith("franka: connecting to the robot at 127.0.0.2 failed: "));
+  CHECK_THAT(s.message, Catch::Matchers::Contains(
+                            "(robot server version 4, libfranka 0.9.2 speaks version 5"));
   CHECK(elapsed < 5.0);
   CHECK(source.begun == 0);
+}
+
+TEST_CASE("franka backend: a robot that accepts but sends no state times out cleanly") {
+  FakeCommandServer server("127.0.0.4", FakeCommandServer::Mode::AcceptButSendNoState);
+  HoldSource source;
+  double elapsed = 0.0;
+  const RunSummary s = run_against("127.0.0.4", &elapsed, &source);
+  INFO(s.message);
+  CHECK(server.answered());
+  CHECK(s.status == RunStatus::Aborted);
+  CHECK_THAT(s.message, Catch::Matchers::StartsWith(
+                            "franka: connecting to the robot at 127.0.0.4 failed: network: "));
+  CHECK(elapsed < 5.0);
+  CHECK(source.begun == 0);
+  CHECK(s.cycles == 0);
 }
