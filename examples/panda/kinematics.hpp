@@ -17,6 +17,8 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 namespace ergohand::panda {
 
@@ -108,21 +110,27 @@ struct ChainState {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
-/// Applies row `r` with sin/cos of θ: p += R·(a, −sin α·d, cos α·d), R ← R·RotX(α)·RotZ(θ),
-/// written out per α ∈ {0, −π/2, +π/2} (no generic 4 × 4 product).
-inline void step(ChainState& f, const DhRow& r, double s, double c) noexcept {
+/// Applies row I of the table with sin/cos of θ_I: p += R·(a, −sin α·d, cos α·d),
+/// R ← R·RotX(α)·RotZ(θ), written out per α ∈ {0, −π/2, +π/2} at compile time (no generic
+/// 4 × 4 product).
+template <std::size_t I>
+inline void step(ChainState& f, double s, double c) noexcept {
+  constexpr DhRow r = kDhTable[I];
   const Eigen::Vector3d r0 = f.R.col(0), r1 = f.R.col(1), r2 = f.R.col(2);
-  if (r.alpha == 0.0) {
-    f.p += r.a * r0 + r.d * r2;
+  if constexpr (r.alpha == 0.0) {
+    if constexpr (r.a != 0.0) f.p += r.a * r0;
+    if constexpr (r.d != 0.0) f.p += r.d * r2;
     f.R.col(0) = c * r0 + s * r1;
     f.R.col(1) = c * r1 - s * r0;
-  } else if (r.alpha < 0.0) {  // −π/2: RotX·RotZ has columns (c,0,−s), (−s,0,−c), (0,1,0)
-    f.p += r.a * r0 + r.d * r1;
+  } else if constexpr (r.alpha < 0.0) {  // −π/2: RotX·RotZ = columns (c,0,−s), (−s,0,−c), (0,1,0)
+    if constexpr (r.a != 0.0) f.p += r.a * r0;
+    if constexpr (r.d != 0.0) f.p += r.d * r1;
     f.R.col(0) = c * r0 - s * r2;
     f.R.col(1) = -s * r0 - c * r2;
     f.R.col(2) = r1;
   } else {  // +π/2: columns (c,0,s), (−s,0,c), (0,−1,0)
-    f.p += r.a * r0 - r.d * r1;
+    if constexpr (r.a != 0.0) f.p += r.a * r0;
+    if constexpr (r.d != 0.0) f.p -= r.d * r1;
     f.R.col(0) = c * r0 + s * r2;
     f.R.col(1) = c * r2 - s * r0;
     f.R.col(2) = -r1;
@@ -136,20 +144,32 @@ inline void joint_sincos(const Joints& q, std::array<double, 7>& s,
   ergohand::detail::sincos(th, s, c);
 }
 
-/// Flange frame; optionally the joint axes z_i and origins o_i (columns 0–6) on the way.
-inline void flange(const Joints& q, ChainState& f, Eigen::Matrix<double, 3, 7>* z,
-                   Eigen::Matrix<double, 3, 7>* o) noexcept {
+template <bool kAxes, std::size_t... I>
+inline void flange_impl(const Joints& q, ChainState& f, Eigen::Matrix<double, 3, 7>* z,
+                        Eigen::Matrix<double, 3, 7>* o, std::index_sequence<I...>) noexcept {
   std::array<double, 7> s{}, c{};
   joint_sincos(q, s, c);
   f = ChainState{};
-  for (std::size_t i = 0; i < 7; ++i) {
-    step(f, kDhTable[i], s[i], c[i]);
-    if (z != nullptr) {
-      z->col(static_cast<int>(i)) = f.R.col(2);
-      o->col(static_cast<int>(i)) = f.p;
+  const auto one = [&](auto i) {
+    constexpr std::size_t k = decltype(i)::value;
+    step<k>(f, s[k], c[k]);
+    if constexpr (kAxes) {
+      z->col(static_cast<int>(k)) = f.R.col(2);
+      o->col(static_cast<int>(k)) = f.p;
     }
-  }
+  };
+  (one(std::integral_constant<std::size_t, I>{}), ...);
   f.p += kDhTable[7].d * f.R.col(2);  // flange: TransZ(0.107), θ = 0, α = 0
+}
+
+/// Flange frame; optionally the joint axes z_i and origins o_i (columns 0–6) on the way.
+inline void flange(const Joints& q, ChainState& f, Eigen::Matrix<double, 3, 7>* z,
+                   Eigen::Matrix<double, 3, 7>* o) noexcept {
+  if (z != nullptr && o != nullptr) {
+    flange_impl<true>(q, f, z, o, std::make_index_sequence<7>{});
+  } else {
+    flange_impl<false>(q, f, z, o, std::make_index_sequence<7>{});
+  }
 }
 
 inline Isometry3d to_isometry(const ChainState& f) noexcept {
