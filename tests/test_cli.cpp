@@ -112,6 +112,65 @@ TEST_CASE("fk from stature equals the library's own forward kinematics", "[cli][
   CHECK_THAT(quat.toRotationMatrix(), IsApprox(B_T_H.linear(), 1e-12));
 }
 
+TEST_CASE("fk: object_in_hand as a pose gives object_pose = B_T_H · H_T_obj", "[cli][fk]") {
+  json request = fk_request();
+  // The object turned 90° about the hand's z: H_R_obj = RotZ(90°).
+  request["object_in_hand"] = {{"position", {0.0, 0.03, -0.08}},
+                               {"quaternion_wxyz", {0.70710678, 0.0, 0.0, 0.70710678}}};
+  const json r = response_of(run_cli({"fk"}, request.dump()));
+  const ArmModeld arm = make_arm_model(from_stature(1.83, Side::Right), Side::Right);
+  ArmFrames<double> f;
+  forward_kinematics(arm, deg_to_rad((JointVectord() << 0, 0, 0, 0, 90, 0, 0, 0).finished()), f);
+  Isometry3d H_T_obj = Isometry3d::Identity();
+  H_T_obj.linear() = Eigen::AngleAxisd(kPi<double> / 2, Vector3d::UnitZ()).toRotationMatrix();
+  H_T_obj.translation() = Vector3d(0.0, 0.03, -0.08);
+  const Isometry3d B_T_obj = hand_pose(f) * H_T_obj;
+  using test::IsApprox;
+  CHECK_THAT(vec<3>(r["object_pose"]["position"]), IsApprox(B_T_obj.translation(), 1e-12));
+  CHECK_THAT(vec<3>(r["object_position"]), IsApprox(B_T_obj.translation(), 1e-12));
+  const Eigen::Vector4d wxyz = vec<4>(r["object_pose"]["quaternion_wxyz"]);
+  CHECK_THAT(Eigen::Quaterniond(wxyz(0), wxyz(1), wxyz(2), wxyz(3)).toRotationMatrix(),
+             IsApprox(B_T_obj.linear(), 1e-8));
+  // The position form: the object frame is the hand frame.
+  request["object_in_hand"] = {0.0, 0.03, -0.08};
+  const json p = response_of(run_cli({"fk"}, request.dump()));
+  CHECK(p["object_pose"]["quaternion_wxyz"] == p["hand_pose"]["quaternion_wxyz"]);
+
+  struct Bad {
+    json value;
+    const char* field;
+    const char* message;
+  };
+  const Bad bad[] = {
+      {{{"position", {0, 0, 0}}, {"quaternion_wxyz", {1, 0, 0, 0.1}}},
+       "object_in_hand.quaternion_wxyz",
+       "error: object_in_hand.quaternion_wxyz: not a unit quaternion (norm 1.004987562112089, "
+       "tolerance 0.001)\n"},
+      {{{"position", {0, 0, 0}}, {"quaternion_wxyz", {1, 0, 0, nullptr}}},
+       "object_in_hand.quaternion_wxyz[3]",
+       "error: object_in_hand.quaternion_wxyz[3]: expected a number, got null\n"},
+      {{{"position", {0, 0, 0}}},
+       "object_in_hand.quaternion_wxyz",
+       "error: object_in_hand.quaternion_wxyz: is required\n"},
+      {{{"position", {0, 0, 0}}, {"quaternion_wxyz", {1, 0, 0, 0}}, {"quat", 1}},
+       "object_in_hand.quat",
+       "error: object_in_hand.quat: unknown member (expected position and quaternion_wxyz)\n"},
+      {"mug", "object_in_hand",
+       "error: object_in_hand: expected [x, y, z] or {\"position\": [3], \"quaternion_wxyz\": "
+       "[4]}, got string\n"},
+  };
+  for (const Bad& b : bad) {
+    request["object_in_hand"] = b.value;
+    const Run run = run_cli({"fk"}, request.dump());
+    require_rejected(run, b.field);
+    CHECK(run.err == b.message);
+  }
+  // solve reads the same form under task.
+  json solve = paper_request();
+  solve["task"]["object_in_hand"] = {{"position", {0, 0, 0}}, {"quaternion_wxyz", {2, 0, 0, 0}}};
+  require_rejected(run_cli({"solve"}, solve.dump()), "task.object_in_hand.quaternion_wxyz");
+}
+
 TEST_CASE("fk reads --input and writes --output", "[cli][fk]") {
   TempFile in(fk_request().dump()), out;
   const Run r = run_cli({"fk", "--input", in.path(), "--output", out.path()});

@@ -70,7 +70,9 @@ Request (a JSON object):
 )") + kSubjectHelp +
          R"(  q_deg               [8] joint angles [deg], required
   object_in_hand      [3] object centre in the hand frame [m], default [0,0,0]; the hand frame
-                      has its origin at the wrist centre and is aligned with B in N-pose
+                      has its origin at the wrist centre and is aligned with B in N-pose;
+                      or the object's pose {"position": [3] [m], "quaternion_wxyz": [4]},
+                      unit within 1e-3 (normalised)
 
 Response:
   shoulder, elbow, wrist   [3] joint centres in B [m]
@@ -78,6 +80,7 @@ Response:
                             "quaternion_wxyz": [4] orientation of the hand frame in B,
                             normalised, w >= 0}
   object_position          [3] object centre in B [m]
+  object_pose              {"position": [3], "quaternion_wxyz": [4]}: the object frame in B
 
 Example:
   echo '{"subject": {"stature_m": 1.83}, "q_deg": [0,0,0,0,90,0,0,0]}' | ergohand fk
@@ -115,7 +118,8 @@ Request (a JSON object):
       equality          optional {"axis": "x" | "y" | "z", "value": v [m]}: object coordinate
       d_safe            minimum horizontal distance object - L5/S1 [m], default 0.20
       d_elbow           minimum horizontal distance elbow - L5/S1 [m], default 0.25
-      object_in_hand    [3] object centre in the hand frame [m], default [0,0,0]
+      object_in_hand    [3] object centre in the hand frame [m], default [0,0,0], or a pose
+                        {"position": [3], "quaternion_wxyz": [4]} (as for fk)
   warm_start_deg      [8] optional start posture [deg], clamped into the impaired bounds
   solver              optional {"max_evaluations": budget, an integer >= 1 (default 4000),
                                 "max_time_s": budget [s] in (0, 1e6] (default 60, a safety

@@ -133,8 +133,48 @@ inline constexpr double kDefaultMaxTimeS = 60.0;
   return make_range_of_motion_deg(lo, hi, "request");
 }
 
+/// The object's pose in the hand frame: its centre H_p_obj [m] and orientation H_R_obj.
+struct ObjectInHand {
+  Vector3d position{Vector3d::Zero()};
+  Eigen::Quaterniond orientation{Eigen::Quaterniond::Identity()};  ///< unit (normalised)
+};
+
+/// `object_in_hand` of `obj` (absent: the default, at the wrist centre, aligned with H):
+/// either `[x, y, z]` (the position; orientation aligned with H) or a pose
+/// `{"position": [3], "quaternion_wxyz": [4]}` whose quaternion is unit within
+/// TaskLimits::kQuaternionTolerance (1e-3) and is normalised (docs/handover.md §1).
+/// @param parent request path of `obj` ("" at the top level, "task")
+/// @throws Failure naming `parent.object_in_hand[.position|.quaternion_wxyz]`
+[[nodiscard]] inline ObjectInHand read_object_in_hand(const json& obj, const std::string& parent) {
+  ObjectInHand o;
+  const json* m = find_member(obj, "object_in_hand");
+  if (!m) return o;
+  const std::string field = member_path(parent, "object_in_hand");
+  if (m->is_array()) {
+    o.position = read_vector<3>(*m, field);
+    return o;
+  }
+  if (!m->is_object())
+    throw Failure(field, std::string("expected [x, y, z] or {\"position\": [3], "
+                                     "\"quaternion_wxyz\": [4]}, got ") +
+                             m->type_name());
+  for (const auto& [key, value] : m->items())
+    if (key != "position" && key != "quaternion_wxyz")
+      throw Failure(member_path(field, key.c_str()),
+                    "unknown member (expected position and quaternion_wxyz)");
+  o.position =
+      read_vector<3>(require_member(*m, field, "position"), member_path(field, "position"));
+  const std::string qfield = member_path(field, "quaternion_wxyz");
+  const Eigen::Vector4d q = read_vector<4>(require_member(*m, field, "quaternion_wxyz"), qfield);
+  if (!(std::abs(q.norm() - 1.0) <= TaskLimits::kQuaternionTolerance))
+    throw Failure(qfield, "not a unit quaternion (norm " + json(q.norm()).dump() + ", tolerance " +
+                              json(TaskLimits::kQuaternionTolerance).dump() + ")");
+  o.orientation = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized();
+  return o;
+}
+
 /// `"task"`: region (box or halfspaces `[a1, a2, a3, b]`, A·x ≤ b), optional equality,
-/// distances [m] and the object's position in the hand frame [m].
+/// distances [m] and the object's position (or pose) in the hand frame (read_object_in_hand).
 [[nodiscard]] inline Taskd read_task(const json& request) {
   const json& t = expect_object(require_member(request, "", "task"), "task");
   const json& region = expect_object(require_member(t, "task", "region"), "task.region");
@@ -169,7 +209,9 @@ inline constexpr double kDefaultMaxTimeS = 60.0;
   }
   task.d_safe = number_or(t, "task", "d_safe", task.d_safe);
   task.d_elbow = number_or(t, "task", "d_elbow", task.d_elbow);
-  task.object_in_hand = vector_or<3>(t, "task", "object_in_hand", task.object_in_hand);
+  const ObjectInHand object = read_object_in_hand(t, "task");
+  task.object_in_hand = object.position;
+  task.object_orientation_in_hand = object.orientation;
   return task;
 }
 
