@@ -2,8 +2,12 @@
 // The sim backend (examples/panda/sim; docs/panda.md §7): the MJCF's kinematics against the
 // DH table, gravity compensation, the gripper and its load, bad model options, and the sim
 // taking the paper's six handover targets.
+#include <ergohand/handover_target.hpp>
+#include <ergohand/optimizer.hpp>
 #include <ergohand/trajectory.hpp>
 #include "kinematics.hpp"
+#include "motion.hpp"
+#include "paper_scenario.hpp"
 #include "sim/model.hpp"
 #include "sim/panda_sim.hpp"
 #include "sim/sim_backend.hpp"
@@ -13,6 +17,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 using namespace ergohand;
 using namespace ergohand::panda;
@@ -284,4 +289,64 @@ TEST_CASE("sim: a source that never finishes is aborted at max_duration_s") {
   sim::SimOptions bad;
   bad.start_q(5) = -0.5;  // joint 6's lower limit is -0.0175 rad
   CHECK_THROWS_WITH(sim::SimBackend(bad), Catch::StartsWith("start_q: joint 6 = -0.5 rad"));
+}
+
+namespace {
+
+/// One of the paper's six handovers: the gripper poses from Eq. (1) (handover_target.hpp) for
+/// the optimiser's hand pose. The gripper comes at the object horizontally from the robot's
+/// side: z_G along the object's −x, fingers closing along its y (obj_T_G = RotY(−90°)).
+struct PaperHandover {
+  double stature, y_task;
+  HandoverTarget<double> target;
+};
+
+std::vector<PaperHandover> paper_handovers() {
+  std::vector<PaperHandover> out;
+  HandoverOptimizer optimizer;
+  for (const double stature : paper::kStatures)
+    for (const double y_task : paper::kYTasks) {
+      const HandoverProblemd problem = paper::problem(stature, y_task);
+      const Solution s = optimizer.solve(problem);
+      REQUIRE(s.status == Status::Optimal);
+      HandoverScene<double> scene;
+      scene.R_T_B = paper::robot_T_body(stature);
+      scene.H_T_obj = object_pose_in_hand(problem.task);
+      scene.obj_T_G = Isometry3d(Eigen::AngleAxisd(-kPi<double> / 2, Eigen::Vector3d::UnitY()));
+      out.push_back({stature, y_task, handover_target(scene, s.hand_pose)});
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("sim: the Panda takes the paper's six handover targets from the libfranka start") {
+  const std::vector<PaperHandover> handovers = paper_handovers();
+  REQUIRE(handovers.size() == 6);
+  sim::SimBackend backend;  // start_q: the libfranka examples' start posture
+  for (const PaperHandover& h : handovers) {
+    MoveGoal goal;
+    goal.target = h.target.grasp;
+    goal.approach = h.target.approach;
+    goal.retreat = h.target.retreat;
+    MoveOptions mo;
+    mo.F_T_G = backend.options().model.F_T_G;
+    mo.release = true;
+    MoveSource source(goal, mo);
+    const RunSummary s = backend.run(source, nullptr);
+    INFO("stature " << h.stature << " m, y_task " << h.y_task << " m: " << to_string(s.status)
+                    << " " << s.message << "; final " << s.final_position_error_m << " m, "
+                    << s.final_rotation_error_deg << " deg, tracking " << s.max_tracking_error_m
+                    << " m, " << s.cycles << " cycles, real time x"
+                    << backend.last_run().real_time_ratio);
+    CHECK(s.status == RunStatus::Reached);
+    CHECK(s.limit_violations == 0);
+    CHECK(s.final_position_error_m <= 2e-3);
+    CHECK(s.final_rotation_error_deg <= 1.0);
+    CHECK(s.max_tracking_error_m <= 0.02);
+    CHECK(backend.last_run().released);
+    CHECK_FALSE(backend.plant().holding());
+    // The object stays where the gripper let it go: at the handover pose.
+    CHECK(position_error(backend.plant().object_pose(), h.target.R_T_obj) <= 3e-3);
+  }
 }
