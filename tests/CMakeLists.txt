@@ -159,7 +159,8 @@ if(ERGOHAND_BUILD_EXAMPLES)
   find_package(Franka 0.9.2 EXACT QUIET)
   if(Franka_FOUND)
     add_executable(test_panda_franka test_panda_franka.cpp)
-    target_link_libraries(test_panda_franka PRIVATE ergohand_test_main ergohand_panda_franka)
+    target_link_libraries(test_panda_franka PRIVATE ergohand_test_main ergohand_panda_franka
+                                                    Franka::Franka)  # franka_cycle.hpp
     catch_discover_tests(test_panda_franka TEST_PREFIX "test_panda_franka:" PROPERTIES LABELS
                          panda)
   else()

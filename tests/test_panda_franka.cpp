@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The franka backend (examples/panda/franka, docs/panda.md §8), without a robot: every bad
-// option is refused with its field, and a run against 127.0.0.1 (no robot there) ends cleanly
-// in well under 5 s with status aborted and a message naming the connection; nothing moves.
+// option is refused with its field; a run against 127.0.0.1 (no robot there) ends cleanly in
+// well under 5 s with status aborted and a message naming the connection, and nothing moves;
+// the 1 kHz callback, driven with made-up libfranka states, keeps libfranka 0.9.2's rules.
 #include "franka/franka_backend.hpp"
+#include "franka/franka_cycle.hpp"
 
 #include <arpa/inet.h>
 #include <catch2/catch.hpp>
@@ -327,4 +329,130 @@ TEST_CASE("franka backend: a robot that accepts but sends no state times out cle
   CHECK(elapsed < 5.0);
   CHECK(source.begun == 0);
   CHECK(s.cycles == 0);
+}
+
+namespace {
+
+/// A made-up libfranka state at the libfranka start posture, O_T_EE = O_T_EE_c = its TCP pose.
+franka::RobotState robot_state(const Isometry3d& F_T_G) {
+  franka::RobotState s;
+  const Joints q = libfranka_start_posture();
+  for (int i = 0; i < 7; ++i) s.q[static_cast<std::size_t>(i)] = q(i);
+  s.O_T_EE = franka_array(tcp_pose(q, F_T_G).matrix());
+  s.O_T_EE_c = s.O_T_EE;
+  return s;
+}
+
+/// Moves x by `dx` [m] over `T` [s] with a quintic time law (at rest at both ends), then ends;
+/// optionally with a first pose that is off the start by `first_offset` [m] (a faulty source).
+class LineSource final : public CommandSource {
+ public:
+  LineSource(double dx, double T, double first_offset = 0.0)
+      : dx_(dx), T_(T), first_offset_(first_offset) {}
+  StartResult begin(const RobotState& start) override {
+    start_ = start.R_T_G;
+    return {};
+  }
+  void next(const RobotState& state, Command& out) noexcept override {
+    seen_t.push_back(state.t_s);  // reserved by the test: no allocation here
+    const double u = std::min(state.t_s / T_, 1.0);
+    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
+    Isometry3d T = start_;
+    T.translation().x() += dx_ * s + (state.t_s == 0.0 ? first_offset_ : 0.0);
+    out.sample.pose = T.matrix();
+    out.gripper = state.t_s >= T_ ? GripperCommand::Release : GripperCommand::None;
+    out.finished = state.t_s >= T_;
+  }
+  std::vector<double> seen_t;
+
+ private:
+  double dx_, T_, first_offset_;
+  Isometry3d start_{Isometry3d::Identity()};
+};
+
+struct CycleFixture {
+  Isometry3d F_T_G = default_F_T_G();
+  franka::RobotState s = robot_state(F_T_G);
+  RobotState start;
+  RecordingGripper gripper{true};
+  RunRecorder recorder;
+  CycleFixture() {
+    franka_to_state(s, 0.0, F_T_G, start);
+    start.R_T_G = franka_to_isometry(s.O_T_EE_c);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("franka cycle: first command is O_T_EE_c, time from the Durations, MotionFinished") {
+  CycleFixture f;
+  LineSource source(0.001, 0.004);  // 1 mm in 4 ms
+  source.seen_t.reserve(16);
+  REQUIRE(source.begin(f.start).ok);
+  CommandChecker checker(f.start.R_T_G, f.start.q);
+  std::vector<CycleRecord> records;
+  records.reserve(2);
+  CartesianPoseCycle cycle(source, f.gripper, f.recorder, checker, f.start, f.F_T_G, &records);
+
+  // The commanded pose the robot reports differs from O_T_EE by far less than the tolerance:
+  // the first command must be O_T_EE_c itself, bit for bit.
+  f.s.O_T_EE_c[12] += 1e-9;
+  const franka::CartesianPose first = cycle(f.s, franka::Duration(0));
+  CHECK(first.O_T_EE == f.s.O_T_EE_c);
+  CHECK_FALSE(first.motion_finished);
+  CHECK_FALSE(cycle.start_moved());
+
+  // 1 ms, 1 ms, then a lost packet (2 ms): t accumulates the Durations, not the calls.
+  const std::array<unsigned, 3> periods{{1, 1, 2}};
+  franka::CartesianPose last = first;
+  for (const unsigned ms : periods) last = cycle(f.s, franka::Duration(ms));
+  CHECK(cycle.time() == Approx(0.004).margin(1e-15));
+  REQUIRE(source.seen_t.size() == 4);
+  CHECK(source.seen_t[0] == 0.0);
+  CHECK(source.seen_t[1] == Approx(0.001));
+  CHECK(source.seen_t[3] == Approx(0.004));
+  CHECK(f.recorder.summary().overruns == 1);
+  CHECK(f.recorder.summary().cycles == 4);
+
+  // The finished command is the source's pose with motion_finished set.
+  CHECK(last.motion_finished);
+  const Eigen::Matrix4d sent = Eigen::Map<const Eigen::Matrix4d>(last.O_T_EE.data());
+  CHECK(sent.isApprox(cycle.last_command().sample.pose, 0.0));
+  CHECK(sent(0, 3) - f.start.R_T_G.translation().x() == Approx(0.001));
+  // The gripper got the release; the log kept 2 records and counted the other 2.
+  CHECK(f.gripper.last() == GripperCommand::Release);
+  CHECK_FALSE(f.gripper.holding());
+  CHECK(records.size() == 2);
+  CHECK(records.capacity() == 2);
+  CHECK(cycle.unlogged() == 2);
+  CHECK(records[1].t_s == Approx(0.001));
+  CHECK(records[0].has_tau);
+  CHECK(checker.cycles() == 4);
+}
+
+TEST_CASE("franka cycle: a robot that moved since the start was read ends the motion at once") {
+  CycleFixture f;
+  LineSource source(0.05, 1.0);
+  source.seen_t.reserve(4);
+  REQUIRE(source.begin(f.start).ok);
+  CommandChecker checker(f.start.R_T_G, f.start.q);
+  CartesianPoseCycle cycle(source, f.gripper, f.recorder, checker, f.start, f.F_T_G, nullptr);
+  f.s.O_T_EE_c[13] += 1e-3;  // 1 mm away from where the plan starts
+  const franka::CartesianPose out = cycle(f.s, franka::Duration(0));
+  CHECK(cycle.start_moved());
+  CHECK(out.motion_finished);
+  CHECK(out.O_T_EE == f.s.O_T_EE_c);  // at rest where the robot is
+}
+
+TEST_CASE("franka cycle: a source whose first pose is not the start breaks the start rule") {
+  CycleFixture f;
+  LineSource source(0.0, 0.002, 1e-3);  // first pose 1 mm off
+  source.seen_t.reserve(8);
+  REQUIRE(source.begin(f.start).ok);
+  CommandChecker checker(f.start.R_T_G, f.start.q);
+  CartesianPoseCycle cycle(source, f.gripper, f.recorder, checker, f.start, f.F_T_G, nullptr);
+  const franka::CartesianPose first = cycle(f.s, franka::Duration(0));
+  CHECK(first.O_T_EE == f.s.O_T_EE_c);  // the robot still gets its own pose
+  CHECK(checker.has(Rule::StartPose));
+  CHECK(checker.violation_count() >= 1);
 }

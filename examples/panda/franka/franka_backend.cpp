@@ -5,6 +5,7 @@
 #include "franka_backend.hpp"
 
 #include "../command_check.hpp"
+#include "franka_cycle.hpp"
 
 #include <Eigen/Core>
 #include <franka/control_types.h>
@@ -24,30 +25,6 @@
 
 namespace ergohand::panda {
 namespace {
-
-using Array16 = std::array<double, 16>;
-
-/// libfranka's column-major 4x4 as an isometry.
-Isometry3d to_isometry(const Array16& a) noexcept {
-  Isometry3d T;
-  T.matrix() = Eigen::Map<const Eigen::Matrix4d>(a.data());
-  return T;
-}
-
-/// An isometry as libfranka's column-major 4x4 (bottom row exactly 0 0 0 1).
-Array16 to_array(const Eigen::Matrix4d& M) noexcept {
-  Array16 a{};
-  Eigen::Map<Eigen::Matrix4d>(a.data()) = M;
-  a[3] = a[7] = a[11] = 0.0;
-  a[15] = 1.0;
-  return a;
-}
-
-template <std::size_t N>
-Joints to_joints(const std::array<double, N>& a) noexcept {
-  static_assert(N == 7);
-  return Eigen::Map<const Joints>(a.data());
-}
 
 [[noreturn]] void fail(const std::string& field, const std::string& reason) {
   throw Error(field, reason);
@@ -92,21 +69,6 @@ const char* describe(Step s) noexcept {
       return "automatic error recovery on the robot at";
   }
   return "talking to the robot at";
-}
-
-/// The franka::RobotState as the backend's RobotState (R_T_G measured = O_T_EE with EE = G).
-void to_state(const franka::RobotState& s, double t, const Isometry3d& F_T_G,
-              RobotState& out) noexcept {
-  out.t_s = t;
-  out.q = to_joints(s.q);
-  out.dq = to_joints(s.dq);
-  out.tau = to_joints(s.tau_J_d);
-  out.has_tau = true;
-  out.R_T_G = to_isometry(s.O_T_EE);
-  Isometry3d fk;
-  Jacobian J;
-  tcp_pose_and_jacobian(out.q, F_T_G, fk, J);  // twist from our own Jacobian (no franka::Model)
-  out.twist = J * out.dq;
 }
 
 }  // namespace
@@ -155,7 +117,6 @@ FrankaBackend::~FrankaBackend() = default;
 RunSummary FrankaBackend::run(CommandSource& source, CycleLog* log) {
   RunRecorder recorder;
   std::vector<CycleRecord> records;
-  long unlogged = 0;
   Step step = Step::Connect;
   const auto where = [&](Step s) { return std::string(describe(s)) + " " + options_.host; };
   // The records up to the end (or the failure) of the motion go to the log after it.
@@ -190,16 +151,16 @@ RunSummary FrankaBackend::run(CommandSource& source, CycleLog* log) {
       const franka::RobotState before = robot.readOnce();
       step = Step::Configure;
       // EE = G: NE_T_EE = F_T_NE⁻¹ · F_T_G; K = EE, so the stiffness acts at the TCP.
-      const Isometry3d NE_T_G = to_isometry(before.F_T_NE).inverse() * options_.F_T_G;
-      robot.setEE(to_array(NE_T_G.matrix()));
-      robot.setK(to_array(Eigen::Matrix4d::Identity()));
+      const Isometry3d NE_T_G = franka_to_isometry(before.F_T_NE).inverse() * options_.F_T_G;
+      robot.setEE(franka_array(NE_T_G.matrix()));
+      robot.setK(franka_array(Eigen::Matrix4d::Identity()));
       robot.setCartesianImpedance(options_.cartesian_stiffness);
 
       step = Step::Read;
       const franka::RobotState first = robot.readOnce();
       RobotState start;
-      to_state(first, 0.0, options_.F_T_G, start);
-      start.R_T_G = to_isometry(first.O_T_EE_c);  // the start is the last commanded pose
+      franka_to_state(first, 0.0, options_.F_T_G, start);
+      start.R_T_G = franka_to_isometry(first.O_T_EE_c);  // the start is the last commanded pose
       step = Step::Plan;
       const StartResult begun = source.begin(start);
       if (!begun.ok)
@@ -208,47 +169,10 @@ RunSummary FrankaBackend::run(CommandSource& source, CycleLog* log) {
 
       CommandChecker checker(start.R_T_G, start.q);
       if (log != nullptr) records.reserve(options_.log_capacity_cycles);
-      RobotState state = start;
-      Command command;
-      double t = 0.0;
-      bool start_moved = false;
-      bool first_call = true;
-      const Isometry3d F_T_G = options_.F_T_G;
-
-      // 0.9.2 style: time accumulates from the Duration (zero on the first call); the first
-      // command is the robot's own O_T_EE_c at t == 0, every later one the source's pose.
-      const auto callback = [&](const franka::RobotState& s,
-                                franka::Duration period) -> franka::CartesianPose {
-        t += period.toSec();
-        if (period.toMSec() > 1) recorder.overrun();
-        to_state(s, t, F_T_G, state);
-        source.next(state, command);
-        gripper_->command(command.gripper);
-        recorder.cycle(state, command);
-        if (log != nullptr) {
-          if (records.size() < records.capacity()) {
-            records.push_back({t, Isometry3d(command.sample.pose), state.R_T_G, state.q, state.tau,
-                               true, command.phase});
-          } else {
-            ++unlogged;
-          }
-        }
-        if (first_call) {
-          first_call = false;
-          const Array16 now = s.O_T_EE_c;
-          franka::CartesianPose hold(now);
-          if (position_error(to_isometry(now), start.R_T_G) > 1e-6 ||
-              rotation_error(to_isometry(now), start.R_T_G) > 1e-6) {
-            start_moved = true;  // the robot moved since readOnce: stop at once, at rest
-            return franka::MotionFinished(hold);
-          }
-          checker.command(command.sample.pose, kControlPeriod);  // the source's first pose
-          return command.finished ? franka::MotionFinished(hold) : hold;
-        }
-        const double dt = std::max(period.toSec(), kControlPeriod);
-        checker.command(command.sample.pose, dt);
-        franka::CartesianPose out(to_array(command.sample.pose));
-        return command.finished ? franka::MotionFinished(out) : out;
+      CartesianPoseCycle cycle(source, *gripper_, recorder, checker, start, options_.F_T_G,
+                               log != nullptr ? &records : nullptr);
+      const auto callback = [&cycle](const franka::RobotState& s, franka::Duration period) {
+        return cycle(s, period);
       };
       step = Step::Motion;
       robot.control(callback, franka::ControllerMode::kCartesianImpedance, options_.limit_rate,
@@ -260,7 +184,7 @@ RunSummary FrankaBackend::run(CommandSource& source, CycleLog* log) {
       s.limit_violations = checker.violation_count();
       RunStatus status = RunStatus::Reached;
       std::ostringstream msg;
-      if (start_moved) {
+      if (cycle.start_moved()) {
         status = RunStatus::Aborted;
         msg << "franka: the robot at " << options_.host
             << " moved between reading its state and the start of the motion; nothing was sent";
@@ -270,7 +194,8 @@ RunSummary FrankaBackend::run(CommandSource& source, CycleLog* log) {
             << " rule(s) (libfranka's rate limiter " << (options_.limit_rate ? "was" : "was not")
             << " on): " << checker.report();
       }
-      if (unlogged > 0) msg << (msg.tellp() > 0 ? "; " : "") << unlogged << " cycles not logged";
+      if (cycle.unlogged() > 0)
+        msg << (msg.tellp() > 0 ? "; " : "") << cycle.unlogged() << " cycles not logged";
       flush();
       return recorder.finish(status, msg.str());
     } catch (const franka::ControlException& e) {
