@@ -138,7 +138,7 @@ endif()
 # The Panda adapter (examples/panda): kinematics, IK, controller, checks, motion, backends.
 # examples/ is added after tests/: the condition cannot be if(TARGET ergohand_panda_core).
 if(ERGOHAND_BUILD_EXAMPLES)
-  set(ERGOHAND_PANDA_TESTS test_handover_target test_panda_controller)  # (panda tests)
+  set(ERGOHAND_PANDA_TESTS test_handover_target test_panda_controller test_panda_motion test_panda_kinematics test_panda_ik)  # (panda tests)
   foreach(name IN LISTS ERGOHAND_PANDA_TESTS)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_panda_core)
@@ -171,6 +171,16 @@ if(ERGOHAND_BUILD_EXAMPLES)
                          SKIP_REGULAR_EXPRESSION "SKIPPED: libfranka")
   endif()
   # (panda cli tests)
+  add_executable(test_cli_panda test_cli_panda.cpp)
+  target_link_libraries(test_cli_panda PRIVATE ergohand_test_main ergohand::ergohand
+                                               nlohmann_json::nlohmann_json)
+  target_compile_definitions(
+    test_cli_panda
+    PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_panda>"
+            ERGOHAND_PANDA_HAVE_SIM=$<BOOL:$<TARGET_EXISTS:ergohand_panda_sim>>
+            ERGOHAND_PANDA_HAVE_FRANKA=$<BOOL:$<TARGET_EXISTS:ergohand_panda_franka>>)
+  add_dependencies(test_cli_panda ergohand_panda)
+  catch_discover_tests(test_cli_panda TEST_PREFIX "test_cli_panda:" PROPERTIES LABELS "panda;cli")
 endif()
 
 # Catch2 and Eigen precompiled once and shared by the test executables with the same flags

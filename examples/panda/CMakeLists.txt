@@ -36,3 +36,19 @@ endif()
 
 # --- The executable ergohand_panda -----------------------------------------------------------
 # (executable section)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(CLI11 2 REQUIRED CONFIG)
+add_executable(ergohand_panda main.cpp)
+# examples/ on the include path: the JSON readers, the error line and the I/O of examples/cli.
+target_include_directories(ergohand_panda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ergohand_panda PRIVATE ergohand_panda_core ergohand::optimizer
+                                             nlohmann_json::nlohmann_json CLI11::CLI11
+                                             ergohand_dev_flags)
+if(TARGET ergohand_panda_sim)
+  target_link_libraries(ergohand_panda PRIVATE ergohand_panda_sim)
+  target_compile_definitions(ergohand_panda PRIVATE ERGOHAND_PANDA_HAVE_SIM=1)
+endif()
+if(TARGET ergohand_panda_franka)
+  target_link_libraries(ergohand_panda PRIVATE ergohand_panda_franka)
+  target_compile_definitions(ergohand_panda PRIVATE ERGOHAND_PANDA_HAVE_FRANKA=1)
+endif()

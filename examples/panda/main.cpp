@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The `ergohand_panda` executable (docs/panda.md §9): `target` (where the gripper must be and
+// whether the Panda reaches it) and `move --backend dry|sim|franka` (the handover move). JSON
+// in, JSON out, with the conventions of `ergohand` (docs/cli.md): exit 0 / 2 / 1, one
+// `error: <field>: <reason>` line on stderr, nothing on stdout for bad input.
+#include "cli/failure.hpp"
+#include "cli/io.hpp"
+#include "commands/move.hpp"
+#include "commands/target.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <exception>
+#include <new>
+#include <string>
+
+namespace {
+
+using namespace ergohand::panda::app;
+using ergohand::cli::kExitInternal;
+using ergohand::cli::kExitInvalid;
+using ergohand::cli::kExitOk;
+
+constexpr const char* kHelp =
+    R"(ergohand_panda - the handover on a Franka Emika Panda (docs/panda.md)
+
+Usage:
+  ergohand_panda target [--input FILE]
+  ergohand_panda move --backend dry|sim|franka [--host ADDR] [--log FILE] [--input FILE]
+                      [--error-recovery] [--no-realtime]
+
+A pose is {"position": [x, y, z] [m], "quaternion_wxyz": [w, x, y, z]}, the quaternion unit
+within 1e-3 (normalised). Joint vectors are [7] in degrees.
+
+target request:
+  scene        {"R_T_B": pose (required), "H_T_obj": pose (default identity),
+                "obj_T_G": pose (required), "F_T_G": pose (default 2F-85: z 0.1544 m),
+                "approach_distance": m (0.10), "retreat_distance": m (0.10)}
+  hand_pose    pose of the hand in B, or
+  solution     a whole `ergohand solve` answer with status "optimal" (its hand_pose)
+  q_ref_deg    [7] IK's reference posture, default libfranka's start posture
+target answer:
+  R_T_G, approach, retreat   poses of the TCP G in R
+  reachable    true when the target and the approach pose have IK solutions within the
+               joint limits with a 2 deg margin (false is still exit 0)
+  q_deg        [7] IK at the target, or null
+  joint_margins_deg, position_error_m, rotation_error_deg, message
+
+move request:
+  scene        as for target, every member optional (F_T_G and the distances are used)
+  target       a pose of G in R, or a target answer
+  start_q_deg  [7] start posture (dry, sim; refused for franka: the robot's is used)
+  limits       {"preset": "comfort" (default) | "panda", velocity, acceleration, jerk,
+                angular_velocity, angular_acceleration, angular_jerk}: no higher than the
+               Panda's (1.7 m/s, 13 m/s^2, 6500 m/s^3, 2.5 rad/s, 25 rad/s^2, 12500 rad/s^3)
+  gains        {translational_stiffness, rotational_stiffness, nullspace_stiffness, and their
+                *_damping (default 2 sqrt(K)), regularisation}
+  release      release the object and retreat after the hold (default: true for sim only)
+  hold_s       time at the target [s], default 1
+move answer (the last stdout line):
+  status       "reached" | "unreachable" | "aborted" | "rejected" (exit 0 only for reached)
+  duration_s, final_position_error_m, final_rotation_error_deg, max_tracking_error_m,
+  max_commanded {v, a, j, w, alpha, zeta}, limit_violations, cycles, overruns, message
+--log FILE     one JSON line per cycle: t_s, phase, commanded, measured (poses of G in R),
+               q_deg, tau (sim and franka)
+
+Exit codes: 0 success, 2 invalid input (nothing moved), 1 run-time failure.
+)";
+
+/// Reads the whole request (stdin or --input) and parses it.
+json read_request(const std::string& input) {
+  ergohand::cli::Input in(input);
+  return ergohand::cli::parse_request(in.read_all());
+}
+
+int run_target_command(const std::string& input) {
+  const json answer = run_target(read_request(input));
+  ergohand::cli::Output(std::string()).write_line(answer);
+  return kExitOk;
+}
+
+int run_move_command(const MoveCommandLine& cl) {
+  // The command line first, then the whole request, then the plan: all before anything moves.
+  if (const std::string missing = backend_missing(cl.backend); !missing.empty())
+    throw Failure("--backend", missing);
+  if (cl.backend == "franka" && cl.host.empty())
+    throw Failure("--host", "is required for --backend franka (the robot's address)");
+  if (cl.backend != "franka" && !cl.host.empty())
+    throw Failure("--host", "is only for --backend franka");
+  const MoveRequest request = read_move_request(read_request(cl.input), cl);
+  check_before_moving(request);
+  std::unique_ptr<JsonLinesLog> log;
+  if (!cl.log.empty()) log = std::make_unique<JsonLinesLog>(cl.log);
+  const ergohand::panda::RunSummary s = run_move(request, cl, log.get());
+  if (log && !log->close())
+    throw Failure("--log", "cannot write " + ergohand::cli::quote(cl.log), kExitInternal);
+  ergohand::cli::Output(std::string()).write_line(summary_to_json(s));
+  if (s.status == ergohand::panda::RunStatus::Reached) return kExitOk;
+  throw Failure(cl.backend, std::string(to_string(s.status)) + ": " + s.message, kExitInternal);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"ergohand_panda"};
+  app.set_help_flag();
+  app.require_subcommand(0, 1);
+  bool help = false;
+  app.add_flag("-h,--help", help);
+  std::string target_input;
+  CLI::App* target = app.add_subcommand("target", "where the gripper must be");
+  target->add_option("--input", target_input);
+  MoveCommandLine cl;
+  CLI::App* move = app.add_subcommand("move", "the handover move");
+  move->add_option("--backend", cl.backend)->required();
+  move->add_option("--host", cl.host);
+  move->add_option("--log", cl.log);
+  move->add_option("--input", cl.input);
+  move->add_flag("--error-recovery", cl.error_recovery);
+  move->add_flag("--no-realtime", cl.no_realtime);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::RequiredError&) {
+    throw Failure("--backend", "is required (dry, sim or franka)");
+  } catch (const CLI::ArgumentMismatch& e) {
+    const std::string what = e.what();
+    const std::size_t colon = what.find(':');
+    if (what.rfind("-", 0) == 0 && colon != std::string::npos)
+      throw Failure(ergohand::cli::excerpt(what.substr(0, colon)), "needs a value");
+    throw Failure("command", ergohand::cli::excerpt(what, ergohand::cli::kMaxErrorLine));
+  } catch (const CLI::ParseError& e) {
+    throw Failure("command", ergohand::cli::excerpt(e.what(), ergohand::cli::kMaxErrorLine));
+  }
+  if (*target) return run_target_command(target_input);
+  if (*move) return run_move_command(cl);
+  if (help) {
+    ergohand::cli::Output(std::string()).write_text(kHelp);
+    return kExitOk;
+  }
+  throw Failure("command", "missing (target or move; see ergohand_panda --help)");
+}
+
+int report(const std::string& field, const std::string& reason, int code) {
+  const std::string line = ergohand::cli::error_line(field, reason);
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(2, line.data() + done, line.size() - done);
+    if (n > 0)
+      done += static_cast<std::size_t>(n);
+    else if (n < 0 && errno != EINTR)
+      break;
+  }
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ergohand::cli::guard_standard_streams();
+  try {
+    return run(argc, argv);
+  } catch (const Failure& e) {
+    return report(e.field(), e.reason(), e.exit_code());
+  } catch (const ergohand::Error& e) {
+    return report(e.field(), e.reason(), kExitInvalid);
+  } catch (const std::bad_alloc&) {
+    return report("internal", "out of memory", kExitInternal);
+  } catch (const std::exception& e) {
+    return report("internal", e.what(), kExitInternal);
+  } catch (...) {
+    return report("internal", "unknown failure", kExitInternal);
+  }
+}

@@ -1,0 +1,278 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The `ergohand_panda` executable against its contract (docs/panda.md §9): target answers for a
+// scene worked out by hand, an unreachable target (reachable: false, exit 0), every bad input
+// with its message and exit 2 (nothing on stdout), and `move` end to end on the dry backend
+// (and on sim when the build has it). The binary runs as a child process (cli_runner.hpp;
+// ERGOHAND_CLI_PATH names ergohand_panda here).
+#include <ergohand/types.hpp>
+#include "helpers/approx.hpp"
+#include "helpers/cli_runner.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+using nlohmann::json;
+using namespace ergohand;
+using namespace ergohand::test;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+json pose(std::vector<double> p, std::vector<double> q) {
+  return {{"position", p}, {"quaternion_wxyz", q}};
+}
+
+/// The robot faces the person: R_T_B = (RotZ(180°), (1, 0, −0.3)), so R_p = (1 − x_B, −y_B,
+/// z_B − 0.3). The hand at B_p_H = (0.35, −0.15, 0.6), aligned with B; the object at
+/// H_p_obj = (0, 0.03, −0.08): B_p_obj = (0.35, −0.12, 0.52), R_p_obj = (0.65, 0.12, 0.22).
+/// The grip obj_T_G = RotY(−90°) at the object's origin: z_G = −x_B = +x_R (the gripper comes
+/// from the robot towards the person, horizontally), x_G = z_B = z_R, y_G = y_B = −y_R.
+/// So R_T_G has position (0.65, 0.12, 0.22) and rotation columns (0,0,1), (0,−1,0), (1,0,0);
+/// approach and retreat (0.10 m back along −z_G) are at (0.55, 0.12, 0.22).
+json scene() {
+  const double s = std::sqrt(0.5);
+  return {{"R_T_B", pose({1.0, 0.0, -0.3}, {0.0, 0.0, 0.0, 1.0})},
+          {"H_T_obj", pose({0.0, 0.03, -0.08}, {1.0, 0.0, 0.0, 0.0})},
+          {"obj_T_G", pose({0.0, 0.0, 0.0}, {s, 0.0, -s, 0.0})}};
+}
+
+json target_request() {
+  return {{"scene", scene()}, {"hand_pose", pose({0.35, -0.15, 0.6}, {1.0, 0.0, 0.0, 0.0})}};
+}
+
+const std::vector<double> kStartDeg{0, -45, 0, -135, 0, 90, 45};  // libfranka's start posture
+
+Eigen::Vector3d vec3(const json& j) {
+  REQUIRE(j.size() == 3);
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+Eigen::Matrix3d rotation(const json& p) {
+  const json& q = p["quaternion_wxyz"];
+  REQUIRE(q.size() == 4);
+  return Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(),
+                            q[3].get<double>())
+      .toRotationMatrix();
+}
+
+json answer_of(const Run& r) {
+  INFO("stderr: " << r.err);
+  REQUIRE(r.exit_code == 0);
+  REQUIRE(r.err.empty());
+  REQUIRE(lines_of(r.out).size() == 1);
+  return json::parse(r.out);
+}
+
+/// Rejected with exit 2, nothing on stdout, one line "error: <field>: <reason...>".
+void require_error(const Run& r, const std::string& field, const std::string& reason_part) {
+  require_rejected(r, field);
+  CHECK_THAT(r.err, Contains(reason_part));
+}
+
+}  // namespace
+
+TEST_CASE("target: the scene worked out by hand, reachable, with IK within the limits",
+          "[panda][cli][target]") {
+  const json a = answer_of(run_cli({"target"}, target_request().dump()));
+  CHECK_THAT(vec3(a["R_T_G"]["position"]), IsApprox(Eigen::Vector3d(0.65, 0.12, 0.22), 1e-12));
+  Eigen::Matrix3d R;
+  R << 0, 0, 1, 0, -1, 0, 1, 0, 0;
+  CHECK_THAT(rotation(a["R_T_G"]), IsApprox(R, 1e-12));
+  CHECK_THAT(vec3(a["approach"]["position"]), IsApprox(Eigen::Vector3d(0.55, 0.12, 0.22), 1e-12));
+  CHECK_THAT(vec3(a["retreat"]["position"]), IsApprox(Eigen::Vector3d(0.55, 0.12, 0.22), 1e-12));
+  CHECK_THAT(rotation(a["approach"]), IsApprox(R, 1e-12));
+  CHECK(a["reachable"] == true);
+  CHECK(a["message"] == "reachable");
+  REQUIRE(a["q_deg"].size() == 7);
+  REQUIRE(a["joint_margins_deg"].size() == 7);
+  for (const json& m : a["joint_margins_deg"]) CHECK(m.get<double>() >= 2.0 - 1e-9);
+  CHECK(a["position_error_m"].get<double>() <= 1e-6);
+  CHECK(a["rotation_error_deg"].get<double>() <= 1e-4);
+  // Keys in the documented order.
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : a.items()) keys.push_back(k);
+  CHECK(keys == std::vector<std::string>{"R_T_G", "approach", "retreat", "reachable", "q_deg",
+                                         "joint_margins_deg", "position_error_m",
+                                         "rotation_error_deg", "message"});
+
+  // The same hand pose given as an `ergohand solve` answer, with a retreat distance of 0.15 m.
+  json req = target_request();
+  req["solution"] = {{"status", "optimal"}, {"hand_pose", req["hand_pose"]}, {"q_deg", {0, 0}}};
+  req.erase("hand_pose");
+  req["scene"]["retreat_distance"] = 0.15;
+  const json b = answer_of(run_cli({"target"}, req.dump()));
+  CHECK_THAT(vec3(b["R_T_G"]["position"]), IsApprox(Eigen::Vector3d(0.65, 0.12, 0.22), 1e-12));
+  CHECK_THAT(vec3(b["retreat"]["position"]), IsApprox(Eigen::Vector3d(0.50, 0.12, 0.22), 1e-12));
+}
+
+TEST_CASE("target: out of the Panda's reach is reachable: false with exit 0",
+          "[panda][cli][target]") {
+  json req = target_request();
+  req["hand_pose"]["position"] = {-0.9, -0.15, 0.6};  // R_p_G x = 1.9 m
+  const json a = answer_of(run_cli({"target"}, req.dump()));
+  CHECK(a["reachable"] == false);
+  CHECK(a["q_deg"].is_null());
+  CHECK_THAT(a["message"].get<std::string>(), StartsWith("target: position out of workspace"));
+  CHECK(a["position_error_m"].get<double>() > 0.5);
+}
+
+TEST_CASE("target: bad input is exit 2 with one error line and nothing on stdout",
+          "[panda][cli][target][error]") {
+  json r = target_request();
+  r.erase("scene");
+  require_error(run_cli({"target"}, r.dump()), "scene", "is required");
+  r = target_request();
+  r["scene"].erase("R_T_B");
+  require_error(run_cli({"target"}, r.dump()), "scene.R_T_B", "is required");
+  r = target_request();
+  r["scene"]["obj_T_G"]["quaternion_wxyz"] = {1, 1, 0, 0};
+  require_error(run_cli({"target"}, r.dump()), "scene.obj_T_G.quaternion_wxyz",
+                "not a unit quaternion (norm 1.41421, tolerance 0.001)");
+  r = target_request();
+  r["scene"]["R_T_B"]["quaternion_wxyz"][2] = nullptr;  // what a NaN becomes in JSON
+  require_error(run_cli({"target"}, r.dump()), "scene.R_T_B.quaternion_wxyz[2]",
+                "expected a number, got null");
+  require_error(run_cli({"target"}, R"({"scene": {"R_T_B": {"position": [NaN, 0, 0]}}})"),
+                "input", "invalid JSON");
+  r = target_request();
+  r["scene"]["R_T_B"]["position"] = {12, 0, 0};
+  require_error(run_cli({"target"}, r.dump()), "scene.R_T_B.position",
+                "distance 12 m is outside the plausible range [0, 10] m");
+  r = target_request();
+  r["scene"]["R_T_B"]["orientation"] = {1, 0, 0, 0};
+  require_error(run_cli({"target"}, r.dump()), "scene.R_T_B.orientation",
+                "unknown member of a pose");
+  r = target_request();
+  r["scene"]["approach_distance"] = 0.8;
+  require_error(run_cli({"target"}, r.dump()), "scene.approach_distance",
+                "0.8 m is outside the plausible range [0, 0.5] m");
+  r = target_request();
+  r["solution"] = {{"status", "optimal"}, {"hand_pose", r["hand_pose"]}};
+  require_error(run_cli({"target"}, r.dump()), "hand_pose", "exactly one");
+  r.erase("hand_pose");
+  r["solution"]["status"] = "infeasible";
+  require_error(run_cli({"target"}, r.dump()), "solution.status",
+                "is 'infeasible': only an optimal solution's hand pose is a target");
+  r = target_request();
+  r["q_ref_deg"] = {0, -45, 0, 0, 0, 90, 45};
+  require_error(run_cli({"target"}, r.dump()), "q_ref_deg[3]",
+                "joint 4 = 0 deg is outside the Panda's limits [-176");
+  r = target_request();
+  r["q_ref_deg"] = {0, 0, 0};
+  require_error(run_cli({"target"}, r.dump()), "q_ref_deg", "expected 7 numbers, got 3");
+  require_error(run_cli({}), "command", "missing");
+}
+
+namespace {
+
+/// A move request from the target answer of target_request().
+json move_request() {
+  const json a = answer_of(run_cli({"target"}, target_request().dump()));
+  return {{"scene", scene()}, {"target", a}, {"start_q_deg", kStartDeg}};
+}
+
+}  // namespace
+
+TEST_CASE("move: bad input is refused before anything moves", "[panda][cli][move][error]") {
+  const json good = move_request();
+  require_error(run_cli({"move"}, good.dump()), "--backend", "is required");
+  require_error(run_cli({"move", "--backend", "bogus"}, good.dump()), "--backend",
+                "unknown backend 'bogus' (expected dry, sim or franka)");
+#if ERGOHAND_PANDA_HAVE_FRANKA
+  require_error(run_cli({"move", "--backend", "franka"}, good.dump()), "--host",
+                "is required for --backend franka");
+#else
+  require_error(run_cli({"move", "--backend", "franka", "--host", "127.0.0.1"}, good.dump()),
+                "--backend", "franka is not in this build: libfranka 0.9.2 was not found");
+#endif
+  require_error(run_cli({"move", "--backend", "dry", "--host", "10.0.0.2"}, good.dump()), "--host",
+                "is only for --backend franka");
+  const std::vector<std::string> dry{"move", "--backend", "dry"};
+  json r = good;
+  r["start_q_deg"] = {0, -45, 0, -135, 0, 90, 170};
+  require_error(run_cli(dry, r.dump()), "start_q_deg[6]",
+                "joint 7 = 170 deg is outside the Panda's limits");
+  r.erase("start_q_deg");
+  require_error(run_cli(dry, r.dump()), "start_q_deg", "is required");
+  r = good;
+  r["limits"] = {{"velocity", 2.0}};
+  require_error(run_cli(dry, r.dump()), "limits.velocity",
+                "2 m/s is above the Panda's limit of 1.7 m/s");
+  r["limits"] = {{"preset", "panda"}, {"angular_jerk", 20000}};
+  require_error(run_cli(dry, r.dump()), "limits.angular_jerk",
+                "20000 rad/s³ is above the Panda's limit of 12500 rad/s³");
+  r["limits"] = {{"jerk", -1}};
+  require_error(run_cli(dry, r.dump()), "limits.jerk", "must be positive");
+  r = good;
+  r["target"] = pose({0.5, 0.0, 0.4}, {0.9, 0.0, 0.0, 0.0});
+  require_error(run_cli(dry, r.dump()), "target.quaternion_wxyz",
+                "not a unit quaternion (norm 0.9, tolerance 0.001)");
+  r["target"] = pose({1.5, 0.0, 0.4}, {0.0, 1.0, 0.0, 0.0});
+  require_error(run_cli(dry, r.dump()), "target", "unreachable: target: position out of workspace");
+  r = good;
+  r["target"]["reachable"] = false;
+  require_error(run_cli(dry, r.dump()), "target.reachable", "cannot reach it");
+  r = good;
+  r["gains"] = {{"translational_stiffness", -5}};
+  require_error(run_cli(dry, r.dump()), "gains.translational_stiffness", "must be a finite number");
+  r = good;
+  r["hold_s"] = 1000;
+  require_error(run_cli(dry, r.dump()), "hold_s", "outside [0, 600] s");
+  // An unwritable log is refused before the motion.
+  require_error(run_cli({"move", "--backend", "dry", "--log", "/nonexistent/dir/log.jsonl"},
+                        good.dump()),
+                "--log", "cannot open");
+}
+
+TEST_CASE("move --backend dry: end to end, with the log and the summary line",
+          "[panda][cli][move]") {
+  TempFile log;
+  const Run run = run_cli({"move", "--backend", "dry", "--log", log.path()}, move_request().dump());
+  const json s = answer_of(run);
+  CHECK(s["status"] == "reached");
+  CHECK(s["limit_violations"] == 0);
+  CHECK(s["overruns"] == 0);
+  CHECK(s["final_position_error_m"].get<double>() <= 1e-6);
+  CHECK(s["final_rotation_error_deg"].get<double>() <= 1e-4);
+  // The comfort limits (the default) hold on every command.
+  CHECK(s["max_commanded"]["v"].get<double>() <= 0.25);
+  CHECK(s["max_commanded"]["w"].get<double>() <= 0.5);
+  for (const char* k : {"v", "a", "j", "w", "alpha", "zeta"}) CHECK(s["max_commanded"].contains(k));
+  const std::vector<std::string> lines = lines_of(log.read());
+  REQUIRE(static_cast<long>(lines.size()) == s["cycles"].get<long>());
+  const json first = json::parse(lines.front()), last = json::parse(lines.back());
+  CHECK(first["t_s"] == 0.0);
+  CHECK_FALSE(first.contains("tau"));
+  CHECK(first["q_deg"].size() == 7);
+  for (int i = 0; i < 7; ++i)
+    CHECK(first["q_deg"][static_cast<std::size_t>(i)].get<double>() ==
+          Approx(kStartDeg[static_cast<std::size_t>(i)]).margin(1e-6));
+  CHECK(last["t_s"].get<double>() == Approx(s["duration_s"].get<double>()).margin(1e-9));
+  CHECK_THAT(vec3(last["commanded"]["position"]),
+             IsApprox(Eigen::Vector3d(0.65, 0.12, 0.22), 1e-9));  // no release: ends at the target
+}
+
+#if ERGOHAND_PANDA_HAVE_SIM
+TEST_CASE("move --backend sim: reaches the target, releases and retreats", "[panda][cli][move]") {
+  TempFile log;
+  const Run run = run_cli({"move", "--backend", "sim", "--log", log.path()}, move_request().dump());
+  const json s = answer_of(run);
+  CHECK(s["status"] == "reached");
+  CHECK(s["limit_violations"] == 0);
+  CHECK(s["final_position_error_m"].get<double>() <= 2e-3);
+  CHECK(s["final_rotation_error_deg"].get<double>() <= 1.0);
+  CHECK(s["max_tracking_error_m"].get<double>() <= 0.02);
+  const std::vector<std::string> lines = lines_of(log.read());
+  REQUIRE(!lines.empty());
+  const json last = json::parse(lines.back());
+  CHECK(last["tau"].size() == 7);
+  CHECK(last["phase"] == "retreat");
+  CHECK_THAT(vec3(last["commanded"]["position"]),
+             IsApprox(Eigen::Vector3d(0.55, 0.12, 0.22), 1e-9));
+}
+#endif
