@@ -231,7 +231,7 @@ inline int null_space_polish(LmState& s, const Isometry3d& target, const Isometr
     st.q = q0;
     st.evaluate(R_T_G, F_T_G);
     r.iterations += detail::lm_run(st, R_T_G, F_T_G, lo, hi, o, o.max_iterations);
-    r.attempts = k + 1;
+    ++r.attempts;
     const bool ok = st.converged(o);
     if (ok) r.iterations += detail::null_space_polish(st, R_T_G, F_T_G, lo, hi, o);
     const double pos = st.e.head<3>().norm(), rot = st.e.tail<3>().norm();
