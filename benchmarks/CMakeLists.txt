@@ -19,6 +19,22 @@ endforeach()
 # The Panda adapter (examples/panda): FK, IK, one control step; the simulation's real-time ratio.
 if(TARGET ergohand_panda_core)
   # (panda benchmarks)
+  add_executable(bench_panda bench_panda.cpp)  # FK, Jacobian, IK (p50/p99, success rate)
+  target_link_libraries(bench_panda PRIVATE ergohand_bench_common ergohand_panda_core
+                                            benchmark::benchmark)
+  if(ERGOHAND_BUILD_TESTS)
+    add_test(NAME benchmark:bench_panda COMMAND bench_panda --benchmark_min_time=0.001)
+    set_tests_properties(benchmark:bench_panda PROPERTIES LABELS benchmark)
+  endif()
+  if(TARGET ergohand_panda_sim)  # the sim's control cycle and real-time ratio (MuJoCo)
+    add_executable(bench_panda_sim bench_panda_sim.cpp)
+    target_link_libraries(bench_panda_sim PRIVATE ergohand_bench_common ergohand_panda_sim
+                                                  benchmark::benchmark)
+    if(ERGOHAND_BUILD_TESTS)
+      add_test(NAME benchmark:bench_panda_sim COMMAND bench_panda_sim --benchmark_min_time=0.001)
+      set_tests_properties(benchmark:bench_panda_sim PROPERTIES LABELS benchmark)
+    endif()
+  endif()
 endif()
 
 # Orocos KDL (LGPL, optional): the peer of the kinematics benchmark.
