@@ -165,8 +165,9 @@ TEST_CASE("sim: bad model options and postures are refused with the field and th
 
 namespace {
 
-/// A line from the start pose to `offset`·start (in R), planned with ergohand's trajectory
-/// planner under `limits`, then `hold_s` at the target; the last command ends the hold.
+/// A line from the start pose to the start turned and shifted by `move` (in R), planned with
+/// ergohand's trajectory planner under `limits`, then `hold_s` at the target; the last command ends
+/// the hold.
 class LineSource final : public CommandSource {
  public:
   LineSource(const Isometry3d& move, const CartesianLimitsd& limits, double hold_s)
@@ -175,7 +176,9 @@ class LineSource final : public CommandSource {
     CartesianStated s;
     s.position = start.R_T_G.translation();
     s.orientation = Eigen::Quaterniond(start.R_T_G.linear());
-    target_ = move_ * start.R_T_G;
+    target_ = start.R_T_G;  // turned by move_'s rotation about G's origin, then shifted
+    target_.linear() = move_.linear() * start.R_T_G.linear();
+    target_.translation() += move_.translation();
     CartesianPosed t;
     t.position = target_.translation();
     t.orientation = Eigen::Quaterniond(target_.linear());
@@ -219,7 +222,7 @@ Isometry3d offset(double dx, double dy, double dz, double angle_z) {
 
 TEST_CASE("sim: the impedance law in the loop tracks a line and holds the target") {
   sim::SimBackend backend;
-  // Translate 20 cm and turn 30° about R's z, under the comfort limits; hold 1 s.
+  // Shift 20.6 cm and turn 28.6° about R's z, under the comfort limits; hold 1 s.
   LineSource source(offset(0.10, 0.15, -0.10, 0.5), CartesianLimitsd::comfort(), 1.0);
   CountingLog log;
   const RunSummary s = backend.run(source, &log);
