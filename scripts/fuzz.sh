@@ -21,10 +21,12 @@ else
   "$build/make_fuzz_seeds" "$build/seeds"
 fi
 
-for harness in datagram reassembler mvnx request_fk request_solve request_plan; do
-  corpus="$build/corpus/$harness"
+# One harness: its corpus, dictionary and seeds; its output goes to fuzz_<harness>.log.
+run_harness() {
+  local harness="$1"
+  local corpus="$build/corpus/$harness"
   mkdir -p "$corpus" "$build/artifacts"
-  extra=()
+  local extra=()
   if [[ "$harness" == mvnx ]]; then extra=(-dict="$root/fuzz/mvnx.dict" -max_len=65536); fi
   # The CLI's JSON request readers: seeds are the example requests of fuzz/requests/<command>/.
   if [[ "$harness" == request_* ]]; then
@@ -33,17 +35,41 @@ for harness in datagram reassembler mvnx request_fk request_solve request_plan; 
     extra=(-dict="$root/fuzz/request.dict" -max_len=8192)
   fi
   # Inputs that once crashed (fuzz/regressions/<harness>/) run first, as part of the corpus.
-  regressions=()
+  local regressions=()
   if [[ -d "$root/fuzz/regressions/$harness" ]]; then regressions=("$root/fuzz/regressions/$harness"); fi
-  echo "--- fuzz_$harness"
   "$build/fuzz_$harness" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$build/artifacts/$harness-" "${extra[@]}" \
-    "$corpus" "$build/seeds/$harness" "${regressions[@]}" 2>"$build/fuzz_$harness.log" ||
-    {
-      tail -n 60 "$build/fuzz_$harness.log"
-      echo "fuzz: fuzz_$harness FAILED (artifacts in $build/artifacts)"
-      exit 1
-    }
-  grep -E "^(Done|stat::number_of_executed_units|stat::new_units_added)" "$build/fuzz_$harness.log"
+    "$corpus" "$build/seeds/$harness" "${regressions[@]}" >"$build/fuzz_$harness.log" 2>&1
+}
+
+# The harnesses run side by side, one per core (each writes its exit status to
+# fuzz_<harness>.rc); then each one's result, in order.
+harnesses=(datagram reassembler mvnx request_fk request_solve request_plan)
+running=0
+for harness in "${harnesses[@]}"; do
+  if ((running >= $(nproc))); then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  rm -f "$build/fuzz_$harness.rc"
+  (
+    rc=0
+    run_harness "$harness" || rc=$?
+    echo "$rc" >"$build/fuzz_$harness.rc"
+  ) &
+  running=$((running + 1))
 done
+wait
+failed=0
+for harness in "${harnesses[@]}"; do
+  echo "--- fuzz_$harness"
+  if [[ "$(cat "$build/fuzz_$harness.rc" 2>/dev/null)" == 0 ]]; then
+    grep -E "^(Done|stat::number_of_executed_units|stat::new_units_added)" "$build/fuzz_$harness.log"
+  else
+    tail -n 60 "$build/fuzz_$harness.log"
+    echo "fuzz: fuzz_$harness FAILED (artifacts in $build/artifacts)"
+    failed=1
+  fi
+done
+if ((failed)); then exit 1; fi
 echo "=== ergohand fuzzing: no crash ==="
