@@ -93,9 +93,11 @@ TEST_CASE("target: the scene worked out by hand, reachable, with IK within the l
   for (const json& m : a["joint_margins_deg"]) CHECK(m.get<double>() >= 2.0 - 1e-9);
   CHECK(a["position_error_m"].get<double>() <= 1e-6);
   CHECK(a["rotation_error_deg"].get<double>() <= 1e-4);
-  // Keys in the documented order.
+  // Keys in the documented order (an insertion-ordered parse of the same line).
   std::vector<std::string> keys;
-  for (const auto& [k, v] : a.items()) keys.push_back(k);
+  const nlohmann::ordered_json ordered =
+      nlohmann::ordered_json::parse(run_cli({"target"}, target_request().dump()).out);
+  for (const auto& [k, v] : ordered.items()) keys.push_back(k);
   CHECK(keys == std::vector<std::string>{"R_T_G", "approach", "retreat", "reachable", "q_deg",
                                          "joint_margins_deg", "position_error_m",
                                          "rotation_error_deg", "message"});
@@ -137,8 +139,8 @@ TEST_CASE("target: bad input is exit 2 with one error line and nothing on stdout
   r["scene"]["R_T_B"]["quaternion_wxyz"][2] = nullptr;  // what a NaN becomes in JSON
   require_error(run_cli({"target"}, r.dump()), "scene.R_T_B.quaternion_wxyz[2]",
                 "expected a number, got null");
-  require_error(run_cli({"target"}, R"({"scene": {"R_T_B": {"position": [NaN, 0, 0]}}})"),
-                "input", "invalid JSON");
+  require_error(run_cli({"target"}, R"({"scene": {"R_T_B": {"position": [NaN, 0, 0]}}})"), "input",
+                "invalid JSON");
   r = target_request();
   r["scene"]["R_T_B"]["position"] = {12, 0, 0};
   require_error(run_cli({"target"}, r.dump()), "scene.R_T_B.position",
@@ -224,9 +226,9 @@ TEST_CASE("move: bad input is refused before anything moves", "[panda][cli][move
   r["hold_s"] = 1000;
   require_error(run_cli(dry, r.dump()), "hold_s", "outside [0, 600] s");
   // An unwritable log is refused before the motion.
-  require_error(run_cli({"move", "--backend", "dry", "--log", "/nonexistent/dir/log.jsonl"},
-                        good.dump()),
-                "--log", "cannot open");
+  require_error(
+      run_cli({"move", "--backend", "dry", "--log", "/nonexistent/dir/log.jsonl"}, good.dump()),
+      "--log", "cannot open");
 }
 
 TEST_CASE("move --backend dry: end to end, with the log and the summary line",
@@ -276,3 +278,55 @@ TEST_CASE("move --backend sim: reaches the target, releases and retreats", "[pan
              IsApprox(Eigen::Vector3d(0.55, 0.12, 0.22), 1e-9));
 }
 #endif
+
+TEST_CASE("--help names every request and answer field of the contract", "[panda][cli][help]") {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"--help"}, {"target", "--help"}, {"move", "--help"}}) {
+    const Run r = run_cli(args);
+    CHECK(r.exit_code == 0);
+    CHECK(r.err.empty());
+    for (const char* word : {"scene",
+                             "R_T_B",
+                             "H_T_obj",
+                             "obj_T_G",
+                             "F_T_G",
+                             "hand_pose",
+                             "solution",
+                             "q_ref_deg",
+                             "R_T_G",
+                             "approach",
+                             "retreat",
+                             "reachable",
+                             "q_deg",
+                             "joint_margins_deg",
+                             "position_error_m",
+                             "rotation_error_deg",
+                             "target",
+                             "start_q_deg",
+                             "limits",
+                             "gains",
+                             "--backend",
+                             "--host",
+                             "--log",
+                             "status",
+                             "reached",
+                             "unreachable",
+                             "aborted",
+                             "rejected",
+                             "duration_s",
+                             "final_position_error_m",
+                             "final_rotation_error_deg",
+                             "max_tracking_error_m",
+                             "max_commanded",
+                             "alpha",
+                             "zeta",
+                             "limit_violations",
+                             "cycles",
+                             "overruns",
+                             "t_s",
+                             "commanded",
+                             "measured",
+                             "tau"})
+      CHECK_THAT(r.out, Contains(word));
+  }
+}

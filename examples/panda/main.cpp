@@ -101,11 +101,15 @@ int run_move_command(const MoveCommandLine& cl) {
 }
 
 int run(int argc, char** argv) {
+  // --help anywhere (also after a command, before its required options) prints the one help.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      ergohand::cli::Output(std::string()).write_text(kHelp);
+      return kExitOk;
+    }
   CLI::App app{"ergohand_panda"};
   app.set_help_flag();
   app.require_subcommand(0, 1);
-  bool help = false;
-  app.add_flag("-h,--help", help);
   std::string target_input;
   CLI::App* target = app.add_subcommand("target", "where the gripper must be");
   target->add_option("--input", target_input);
@@ -132,10 +136,6 @@ int run(int argc, char** argv) {
   }
   if (*target) return run_target_command(target_input);
   if (*move) return run_move_command(cl);
-  if (help) {
-    ergohand::cli::Output(std::string()).write_text(kHelp);
-    return kExitOk;
-  }
   throw Failure("command", "missing (target or move; see ergohand_panda --help)");
 }
 
