@@ -27,7 +27,7 @@ usage() {
 }
 (($# >= 1 && $# <= 2)) || usage
 source_arg="$1"
-prefix="${2:-${XDG_CACHE_HOME:-$HOME/.cache}/ergohand/libfranka-$version}"
+prefix="${2:-${XDG_CACHE_HOME:-${HOME:-$PWD}/.cache}/ergohand/libfranka-$version}"
 marker="$prefix/.ergohand-libfranka-complete"
 
 if [[ -f "$marker" && -f "$prefix/lib/cmake/Franka/FrankaConfig.cmake" ]]; then

@@ -40,7 +40,7 @@ bash "$root/scripts/check-style.sh"  # about half a minute: before the builds
 franka_args=()
 franka_tarball="$root/../shared/vendor/libfranka-0.9.2.tar.gz"
 if [[ -f "$franka_tarball" ]]; then
-  franka_prefix="${XDG_CACHE_HOME:-$HOME/.cache}/ergohand/libfranka-0.9.2"
+  franka_prefix="${XDG_CACHE_HOME:-${HOME:-$root/build}/.cache}/ergohand/libfranka-0.9.2"
   bash "$root/scripts/install-libfranka.sh" "$franka_tarball" "$franka_prefix"
   franka_args=(-DCMAKE_PREFIX_PATH="$franka_prefix")
 else
