@@ -12,6 +12,7 @@
 #include "controller.hpp"
 #include "helpers/errors.hpp"
 #include "kinematics.hpp"
+#include "motion.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -245,4 +246,32 @@ TEST_CASE("one control step and one checked command allocate nothing", "[panda][
   CHECK(eigen == 0);
   CHECK(news == 0);
   CHECK(check.violation_count() > 0);  // the 1 mm jump of the first command, so the path ran
+}
+
+TEST_CASE("the move's next() allocates nothing over a whole move", "[panda][no_alloc]") {
+  Isometry3d target = tcp_pose(libfranka_start_posture(), default_F_T_G());
+  target.linear() = target.linear() * Eigen::AngleAxisd(2.0, Eigen::Vector3d::UnitZ());
+  target.translation() += Eigen::Vector3d(0.1, 0.1, -0.05);
+  MoveOptions o;
+  o.limits = CartesianLimits<double>::panda();
+  o.release = true;
+  MoveSource source(MoveGoal::backed_off(target), o);
+  RobotState state;
+  state.q = libfranka_start_posture();
+  REQUIRE(source.begin(state).ok);
+  Command cmd;
+  long cycles = 0;
+  bool finished = false;
+  const auto [eigen, news] = no_alloc::allocations_during([&] {
+    for (long k = 0; k < 200000 && !finished; ++k) {
+      state.t_s = static_cast<double>(k) * kControlPeriod;
+      source.next(state, cmd);
+      finished = cmd.finished;
+      ++cycles;
+    }
+  });
+  CHECK(finished);
+  CHECK(cycles > 1000);
+  CHECK(eigen == 0);
+  CHECK(news == 0);
 }
