@@ -51,6 +51,26 @@ inline constexpr std::array<double, 3> kYTasks{0.05, -0.20, -0.45};  ///< [m] ob
 /// The object sits in the hand 8 cm beyond the wrist, 3 cm towards the palm (hand frame).
 inline const Vector3d kObjectInHand(0.0, 0.03, -0.08);
 
+/// The robot's grip on the object (docs/handover.md §1): the gripper comes at the object from
+/// the robot's side, its approach axis z_G = (cos 30°, 0, −sin 30°) in R (towards the person,
+/// who sits at +x, tilted 30° down), its fingers closing along R's y (sideways); G sits at the
+/// object's origin. The tilt matters: straight horizontal (0°), one of the six targets (the
+/// 1.58 m subject at y_task = +0.05 m, 0.29 m above the base) has no IK solution inside the
+/// Panda's limits; from 30° down all six are reached with ≥ 17° to spare at every joint. The
+/// object's orientation in R depends on the hand pose, so obj_T_G = R_T_objᵀ·R_R_G is computed
+/// per handover from `R_T_obj` (handover_target(...).R_T_obj, with any grip).
+inline constexpr double kGripTiltDeg = 30.0;
+inline Isometry3d grip_from_robot_side(const Isometry3d& R_T_obj) {
+  Eigen::Matrix3d R_R_G;  // horizontal: x_G = −z_R, y_G = y_R, z_G = x_R; then tilted about y_R
+  R_R_G.col(0) = -Vector3d::UnitZ();
+  R_R_G.col(1) = Vector3d::UnitY();
+  R_R_G.col(2) = Vector3d::UnitX();
+  R_R_G = Eigen::AngleAxisd(deg_to_rad(kGripTiltDeg), Vector3d::UnitY()).toRotationMatrix() * R_R_G;
+  Isometry3d obj_T_G = Isometry3d::Identity();
+  obj_T_G.linear() = R_T_obj.linear().transpose() * R_R_G;
+  return obj_T_G;
+}
+
 /// What the motion-capture suit reports while the user reaches with compensation [rad]:
 /// trunk bent 25° forward, arm abducted 40° (elbow lifted sideways), little elbow flexion,
 /// wrist held by the prosthesis in 10° extension.

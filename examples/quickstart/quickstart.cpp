@@ -6,7 +6,11 @@
 // flexion and deviation are blocked. Each reaches for an object with visible compensation
 // (trunk bent forward, elbow lifted sideways). For three lateral object positions the
 // optimiser finds the posture that takes the object with the least compensation, and the
-// program prints where the robot must present the object and how the hand will be oriented.
+// program prints where the robot must present the object, how the hand will be oriented, the
+// pose of the Panda's gripper that hands it over (Eq. (1) of the paper, with the grip of
+// paper_scenario.hpp: the gripper comes at the object from the robot's side, 30° down) and
+// whether the Panda reaches that pose within its joint limits.
+#include "ik.hpp"  // examples/panda: the Panda's kinematics and reachability check
 #include "paper_scenario.hpp"
 
 #include <cstdio>
@@ -62,6 +66,27 @@ void print_constraints(const Solution& s) {
   std::printf("\n    largest violation %.1e (bounds in rad, the rest in m)\n", s.max_violation);
 }
 
+/// The gripper pose R_T_G and the Panda's reachability check (IK from libfranka's start
+/// posture, 2° from every joint limit; docs/panda.md §3); true when reachable.
+bool print_panda(const HandoverTargetd& target, const Isometry3d& F_T_G) {
+  const Vector3d p = target.grasp.translation();
+  const Eigen::Quaterniond q(target.grasp.linear());
+  std::printf(
+      "    Panda gripper (TCP) in R: (%.3f, %.3f, %.3f) m, quaternion (w %.3f, x %.3f, "
+      "y %.3f, z %.3f)\n",
+      p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
+  const panda::Reachability r =
+      panda::check_reachability(target.grasp, F_T_G, panda::libfranka_start_posture());
+  if (!r.reachable) {
+    std::printf("    Panda: NOT reachable: %s\n", r.message.c_str());
+    return false;
+  }
+  std::printf("    Panda: reachable, q =");
+  for (int i = 0; i < 7; ++i) std::printf(" %.1f°", rad_to_deg(r.ik.q(i)));
+  std::printf(" (smallest joint margin %.1f°)\n", rad_to_deg(r.ik.margins.minCoeff()));
+  return true;
+}
+
 }  // namespace
 
 int main() {
@@ -110,10 +135,18 @@ int main() {
           q_hand.w(), q_hand.x(), q_hand.y(), q_hand.z(), direction(palm).c_str(),
           direction(fingers).c_str());
       print_constraints(s);
+      // --- 4. Where the Panda's gripper goes, and whether it gets there (Eq. (1)) ---------
+      HandoverScened scene;
+      scene.R_T_B = R_T_B;
+      scene.H_T_obj = object_pose_in_hand(problem.task);
+      scene.obj_T_G = grip_from_robot_side(handover_target(scene, s.hand_pose).R_T_obj);
+      const HandoverTargetd target = handover_target(scene, s.hand_pose);
+      if (!print_panda(target, panda::default_F_T_G())) all_ok = false;
       std::printf("\n");
     }
   }
-  std::printf(all_ok ? "All six handovers solved to optimality.\n"
-                     : "Some handovers were not solved to optimality (see above).\n");
+  std::printf(all_ok ? "All six handovers solved to optimality and reachable by the Panda.\n"
+                     : "Some handovers were not solved to optimality or not reachable (see "
+                       "above).\n");
   return all_ok ? 0 : 1;
 }
