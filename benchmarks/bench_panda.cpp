@@ -4,6 +4,8 @@
 // peer), FK with the Jacobian, and IK on random reachable poses: per-call time as a
 // benchmark, and p50/p99/max and the success rate over 10,000 poses as counters.
 #include <ergohand/dh_chain.hpp>
+#include "command_check.hpp"
+#include "controller.hpp"
 #include "ik.hpp"
 #include "kinematics.hpp"
 #include "statistics.hpp"
@@ -145,6 +147,88 @@ void BM_PandaIkPercentiles(benchmark::State& state) {
 BENCHMARK(BM_PandaIkPercentiles)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
 
 // (controller benchmarks)
+/// One control step of the impedance law: FK and Jacobian of G, the law with the null-space
+/// term; range(0) = 1 adds the acceleration feed-forward through a mass matrix.
+Matrix7 bench_mass() {
+  Matrix7 A;
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 7; ++j) A(i, j) = 0.05 * std::cos(1.0 + i + 2.0 * j);
+  Matrix7 M = A * A.transpose();
+  M.diagonal().array() += 0.5;
+  return M;
+}
+
+TrajectorySample<double> bench_sample(const Joints& q) {
+  TrajectorySample<double> d;
+  Isometry3d T = tcp_pose(q, default_F_T_G());
+  T.translation() += Eigen::Vector3d(0.01, -0.005, 0.002);
+  d.pose = T.matrix();
+  d.velocity << 0.1, 0.0, -0.05;
+  d.acceleration << 0.3, 0.1, 0.0;
+  return d;
+}
+
+void BM_PandaImpedanceStep(benchmark::State& state) {
+  const auto& qs = postures();
+  ImpedanceController ctl;
+  const Matrix7 M = bench_mass();
+  const Matrix7* mass = state.range(0) != 0 ? &M : nullptr;
+  const TrajectorySample<double> d = bench_sample(libfranka_start_posture());
+  const Joints dq = Joints::Constant(0.1), c = Joints::Constant(0.01);
+  const Joints q_n = libfranka_start_posture();
+  ImpedanceOutput out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    ctl.step(qs[i++ % kPostures], dq, d, q_n, c, mass, out);
+    benchmark::DoNotOptimize(out.tau.data());
+  }
+}
+BENCHMARK(BM_PandaImpedanceStep)->Arg(0)->Arg(1)->Apply(bench::with_statistics);
+
+/// 100,000 control steps (with the mass matrix), each timed: p50, p99, max [µs].
+void BM_PandaImpedanceStepPercentiles(benchmark::State& state) {
+  const auto& qs = postures();
+  ImpedanceController ctl;
+  const Matrix7 M = bench_mass();
+  const TrajectorySample<double> d = bench_sample(libfranka_start_posture());
+  const Joints dq = Joints::Constant(0.1), c = Joints::Constant(0.01);
+  const Joints q_n = libfranka_start_posture();
+  ImpedanceOutput out;
+  std::vector<double> us(100000);
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < us.size(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      ctl.step(qs[k % kPostures], dq, d, q_n, c, &M, out);
+      benchmark::DoNotOptimize(out.tau.data());
+      const auto t1 = std::chrono::steady_clock::now();
+      us[k] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    }
+  }
+  std::sort(us.begin(), us.end());
+  const auto at = [&](double p) { return us[static_cast<std::size_t>(p * (us.size() - 1))]; };
+  state.counters["p50_us"] = at(0.50);
+  state.counters["p99_us"] = at(0.99);
+  state.counters["max_us"] = us.back();
+}
+BENCHMARK(BM_PandaImpedanceStepPercentiles)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3);
+
+/// One command through the 1 kHz rules (pose and joints), as every backend runs it.
+void BM_PandaCommandCheck(benchmark::State& state) {
+  const Joints q = libfranka_start_posture();
+  const Isometry3d T = tcp_pose(q, default_F_T_G());
+  CommandChecker check(T, q);
+  Eigen::Matrix4d pose = T.matrix();
+  for (auto _ : state) {
+    check.command(pose);
+    check.joints(q);
+    benchmark::DoNotOptimize(pose.data());
+  }
+  benchmark::DoNotOptimize(check.violation_count());
+}
+BENCHMARK(BM_PandaCommandCheck)->Apply(bench::with_statistics);
 
 }  // namespace
 
