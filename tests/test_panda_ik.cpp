@@ -86,6 +86,22 @@ TEST_CASE("IK: >= 99.5 % success on random reachable poses (5 deg inside the lim
   CHECK(worst_margin >= o.margin - 1e-12);  // failures too stay inside the margin
 }
 
+TEST_CASE("IK: a seed outside the limits is clamped, a non-finite one replaced by q_ref",
+          "[panda][ik]") {
+  const Isometry3d FG = default_F_T_G();
+  Joints q = libfranka_start_posture();
+  q(0) = 0.4;
+  const Isometry3d target = tcp_pose(q, FG);
+  Joints seed = q;
+  seed(3) = 1.0;  // joint 4 far above its maximum of −0.0698 rad
+  IkResult r = solve_ik(target, FG, seed);
+  CHECK(r.success);
+  CHECK(r.margins.minCoeff() >= IkOptions{}.margin - 1e-12);
+  seed(3) = std::nan("");
+  r = solve_ik(target, FG, seed);
+  CHECK(r.success);
+}
+
 TEST_CASE("IK: deterministic for a fixed random_seed", "[panda][ik]") {
   std::mt19937_64 rng(5);
   const Isometry3d FG = default_F_T_G();
