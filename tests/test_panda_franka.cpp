@@ -13,15 +13,19 @@
 #include <netinet/in.h>
 #include <nlohmann/json.hpp>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -492,4 +496,289 @@ TEST_CASE("ergohand_panda move --backend franka --host 127.0.0.1: exit 1, naming
   const json summary = json::parse(out[0]);
   CHECK(summary.at("status") == "aborted");
   CHECK(summary.at("cycles") == 0);
+}
+
+namespace {
+
+/// A stand-in for a whole idle Panda: the command port (TCP 1337) answers Connect and every
+/// setter with success, and a Move with `move_status`; a UDP stream sends an idle robot state
+/// every millisecond to the port the client announced. Byte layout of libfranka 0.9.2's
+/// research interface 5 (common/include/research_interface/robot/rbk_types.h and
+/// service_types.h, all `#pragma pack(1)`): RobotState is 2373 bytes, with message_id at 0,
+/// O_T_EE at 8, F_T_NE at 520, tau_J_d at 1072, q at 1184, O_T_EE_c at 1944, robot_mode at
+/// 2364 (1 = idle); a response is the 12-byte header and a status byte. Commands: 1 Move,
+/// 4 SetCollisionBehavior, 6 SetCartesianImpedance, 8 SetEEToK, 9 SetNEToEE,
+/// 12 AutomaticErrorRecovery.
+class FakeRobot {
+ public:
+  FakeRobot(const char* address, const Isometry3d& O_T_EE, const Isometry3d& O_T_EE_c,
+            std::uint8_t move_status)
+      : address_(address), move_status_(move_status) {
+    state_.fill(0);
+    put_matrix(8, O_T_EE.matrix());
+    put_matrix(520, Eigen::Matrix4d::Identity());  // F_T_NE
+    put_matrix(1944, O_T_EE_c.matrix());
+    const Joints q = libfranka_start_posture();
+    std::memcpy(state_.data() + 1184, q.data(), 7 * sizeof(double));
+    state_[2364] = 1;  // RobotMode::kIdle
+    const double rate = 1.0;
+    std::memcpy(state_.data() + 2365, &rate, sizeof rate);
+
+    tcp_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    udp_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    REQUIRE(tcp_ >= 0);
+    REQUIRE(udp_ >= 0);
+    const int one = 1;
+    ::setsockopt(tcp_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(1337);
+    REQUIRE(::inet_pton(AF_INET, address, &a.sin_addr) == 1);
+    if (::bind(tcp_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
+      FAIL("bind " << address << ":1337: " << std::strerror(errno));
+    REQUIRE(::listen(tcp_, 1) == 0);
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~FakeRobot() {
+    stop_ = true;
+    thread_.join();
+    ::close(tcp_);
+    ::close(udp_);
+  }
+  FakeRobot(const FakeRobot&) = delete;
+  FakeRobot& operator=(const FakeRobot&) = delete;
+
+  /// The commands received, in order (the Connect first).
+  [[nodiscard]] std::vector<std::uint32_t> commands() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return commands_;
+  }
+  /// The payload of the last SetNEToEE (column-major NE_T_EE).
+  [[nodiscard]] Eigen::Matrix4d ne_t_ee() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return ne_t_ee_;
+  }
+
+ private:
+  void put_matrix(std::size_t offset, const Eigen::Matrix4d& M) {
+    std::memcpy(state_.data() + offset, M.data(), 16 * sizeof(double));
+  }
+  bool readable(int fd, int timeout_ms) const {
+    pollfd p{fd, POLLIN, 0};
+    return ::poll(&p, 1, timeout_ms) > 0;
+  }
+  bool read_exactly(int fd, unsigned char* out, std::size_t n) {
+    std::size_t got = 0;
+    while (got < n && !stop_) {
+      if (!readable(fd, 1)) {
+        send_state();
+        continue;
+      }
+      const ssize_t r = ::read(fd, out + got, n - got);
+      if (r <= 0) return false;
+      got += static_cast<std::size_t>(r);
+    }
+    return got == n;
+  }
+  void send_state() {
+    if (client_.sin_port == 0) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_sent_ < std::chrono::milliseconds(1)) return;
+    last_sent_ = now;
+    ++message_id_;
+    std::memcpy(state_.data(), &message_id_, sizeof message_id_);
+    ::sendto(udp_, state_.data(), state_.size(), 0, reinterpret_cast<const sockaddr*>(&client_),
+             sizeof client_);
+  }
+  void reply(int c, std::uint32_t command, std::uint32_t id, std::uint8_t status) {
+    unsigned char r[13] = {};
+    const std::uint32_t size = sizeof r;
+    std::memcpy(r, &command, 4);
+    std::memcpy(r + 4, &id, 4);
+    std::memcpy(r + 8, &size, 4);
+    r[12] = status;
+    if (::write(c, r, sizeof r) != static_cast<ssize_t>(sizeof r)) stop_ = true;
+  }
+  void serve() {
+    while (!stop_ && !readable(tcp_, 20)) {
+    }
+    if (stop_) return;
+    sockaddr_in peer{};
+    socklen_t len = sizeof peer;
+    const int c = ::accept(tcp_, reinterpret_cast<sockaddr*>(&peer), &len);
+    if (c < 0) return;
+    std::vector<unsigned char> buffer;
+    while (!stop_) {
+      unsigned char header[12];
+      if (!read_exactly(c, header, sizeof header)) break;
+      std::uint32_t command = 0, id = 0, size = 0;
+      std::memcpy(&command, header, 4);
+      std::memcpy(&id, header + 4, 4);
+      std::memcpy(&size, header + 8, 4);
+      if (size < 12 || size > 4096) break;
+      buffer.assign(size - 12, 0);
+      if (!read_exactly(c, buffer.data(), buffer.size())) break;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        commands_.push_back(command);
+        if (command == 9 && buffer.size() >= 128) std::memcpy(ne_t_ee_.data(), buffer.data(), 128);
+      }
+      if (command == 0) {  // Connect: version u16, udp_port u16
+        std::uint16_t port = 0;
+        std::memcpy(&port, buffer.data() + 2, 2);
+        client_.sin_family = AF_INET;
+        client_.sin_port = htons(port);
+        ::inet_pton(AF_INET, address_, &client_.sin_addr);
+        unsigned char r[15] = {};
+        const std::uint32_t rsize = sizeof r;
+        std::memcpy(r + 4, &id, 4);
+        std::memcpy(r + 8, &rsize, 4);
+        const std::uint16_t version = 5;
+        std::memcpy(r + 13, &version, 2);
+        if (::write(c, r, sizeof r) != static_cast<ssize_t>(sizeof r)) break;
+        send_state();
+      } else if (command == 1 && move_status_ != 1) {
+        // A reflex during the motion comes after "motion started" (1); a refusal (3, 5, …)
+        // comes at once.
+        if (move_status_ >= 6) {
+          reply(c, command, id, 1);
+          const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(5);
+          while (std::chrono::steady_clock::now() < until) {
+            send_state();
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+          }
+        }
+        reply(c, command, id, move_status_);
+      } else {
+        reply(c, command, id, 0);
+      }
+    }
+    ::close(c);
+  }
+
+  const char* address_;
+  std::uint8_t move_status_;
+  std::array<unsigned char, 2373> state_{};
+  int tcp_{-1}, udp_{-1};
+  sockaddr_in client_{};
+  std::uint64_t message_id_{0};
+  std::chrono::steady_clock::time_point last_sent_{};
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mutex_;
+  std::vector<std::uint32_t> commands_;
+  Eigen::Matrix4d ne_t_ee_{Eigen::Matrix4d::Zero()};
+  std::thread thread_;
+};
+
+/// Refuses to plan (begin() fails) and remembers the start it was given.
+class RefusingSource final : public CommandSource {
+ public:
+  StartResult begin(const RobotState& start) override {
+    ++begun;
+    start_pose = start.R_T_G;
+    start_q = start.q;
+    return {false, "the target is out of reach"};
+  }
+  void next(const RobotState&, Command& out) noexcept override { out.finished = true; }
+  int begun{0};
+  Isometry3d start_pose{Isometry3d::Identity()};
+  Joints start_q{Joints::Zero()};
+};
+
+struct IdleRobotPoses {
+  Isometry3d measured = tcp_pose(libfranka_start_posture(), default_F_T_G());
+  Isometry3d commanded = measured;
+  IdleRobotPoses() { commanded.translation().y() += 2e-4; }  // O_T_EE_c ≠ O_T_EE on purpose
+};
+
+}  // namespace
+
+TEST_CASE("franka backend on a stand-in robot: configured, then the start is O_T_EE_c") {
+  const IdleRobotPoses poses;
+  FakeRobot robot("127.0.0.5", poses.measured, poses.commanded, 0);
+  FrankaOptions o = valid();
+  o.host = "127.0.0.5";
+  o.F_T_G.translation() << 0.0, 0.0, 0.2;
+  o.enforce_realtime = false;
+  FrankaBackend backend(o);
+  RefusingSource source;
+  const RunSummary s = backend.run(source, nullptr);
+  INFO(s.message);
+  CHECK(s.status == RunStatus::Unreachable);
+  CHECK(s.message ==
+        "franka: planning the motion for the robot at 127.0.0.5 refused the motion: the target "
+        "is out of reach");
+  // Connect, setCollisionBehavior, setEE, setK, setCartesianImpedance; no Move.
+  CHECK(robot.commands() == std::vector<std::uint32_t>{0, 4, 9, 8, 6});
+  // EE = G: NE_T_EE = F_T_NE⁻¹ · F_T_G with F_T_NE = identity.
+  CHECK(robot.ne_t_ee().isApprox(o.F_T_G.matrix(), 1e-15));
+  // The plan starts from the commanded pose, not the measured one, at the robot's joints.
+  REQUIRE(source.begun == 1);
+  CHECK(source.start_pose.isApprox(poses.commanded, 1e-15));
+  CHECK(position_error(source.start_pose, poses.measured) == Approx(2e-4));
+  CHECK(source.start_q.isApprox(libfranka_start_posture(), 0.0));
+  CHECK(s.cycles == 0);
+}
+
+TEST_CASE(
+    "franka backend on a stand-in robot: a reflex at the start is aborted, recovered only "
+    "on request") {
+  const IdleRobotPoses poses;
+  const bool recovery = GENERATE(false, true);
+  const char* address = recovery ? "127.0.0.6" : "127.0.0.7";
+  FakeRobot robot(address, poses.measured, poses.commanded, 6);  // Move: kReflexAborted
+  FrankaOptions o = valid();
+  o.host = address;
+  o.automatic_error_recovery = recovery;
+  o.enforce_realtime = false;  // this machine's kernel is not PREEMPT_RT
+  FrankaBackend backend(o);
+  HoldSource source;
+  CountingLog log;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunSummary s = backend.run(source, &log);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(s.message);
+  CHECK(s.status == RunStatus::Aborted);
+  CHECK_THAT(s.message, Catch::Matchers::StartsWith("franka: running the motion on the robot at " +
+                                                    std::string(address) + " failed: "));
+  CHECK_THAT(s.message, Catch::Matchers::Contains("aborted by reflex"));
+  CHECK(source.begun == 1);
+  CHECK(elapsed < 5.0);
+  // libfranka raised this thread to SCHED_FIFO (it can, as root); run() restored it.
+  int policy = -1;
+  sched_param param{};
+  REQUIRE(pthread_getschedparam(pthread_self(), &policy, &param) == 0);
+  CHECK(policy == SCHED_OTHER);
+  const std::vector<std::uint32_t> commands = robot.commands();
+  REQUIRE(commands.size() >= 6);
+  CHECK(commands[5] == 1);  // the Move
+  if (recovery) {
+    CHECK_THAT(s.message, Catch::Matchers::EndsWith("; automatic error recovery done"));
+    CHECK(commands.back() == 12);
+  } else {
+    CHECK_THAT(s.message, Catch::Matchers::EndsWith("(automatic error recovery not requested)"));
+    CHECK(std::count(commands.begin(), commands.end(), 12u) == 0);
+  }
+}
+
+TEST_CASE("franka backend on a stand-in robot: a refused Move is aborted without recovery") {
+  const IdleRobotPoses poses;
+  FakeRobot robot("127.0.0.8", poses.measured, poses.commanded, 3);  // kCommandNotPossible…
+  FrankaOptions o = valid();
+  o.host = "127.0.0.8";
+  o.automatic_error_recovery = true;  // only for reflexes, not for a refusal
+  o.enforce_realtime = false;
+  FrankaBackend backend(o);
+  HoldSource source;
+  const RunSummary s = backend.run(source, nullptr);
+  INFO(s.message);
+  CHECK(s.status == RunStatus::Aborted);
+  CHECK_THAT(s.message, Catch::Matchers::StartsWith(
+                            "franka: running the motion on the robot at 127.0.0.8 failed: "
+                            "libfranka: Move command rejected: command not possible in the "
+                            "current mode"));
+  const std::vector<std::uint32_t> commands = robot.commands();
+  CHECK(commands == std::vector<std::uint32_t>{0, 4, 9, 8, 6, 1});
+  CHECK(s.cycles == 0);
 }

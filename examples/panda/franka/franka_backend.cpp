@@ -13,6 +13,8 @@
 #include <franka/exception.h>
 #include <franka/robot.h>
 #include <franka/robot_state.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <cmath>
@@ -49,6 +51,24 @@ void check_thresholds(const std::array<double, N>& lower, const std::array<doubl
                                        std::to_string(upper[i]));
   }
 }
+
+/// Saves the calling thread's scheduling policy and priority, restores them on destruction.
+class SchedulingGuard {
+ public:
+  SchedulingGuard() noexcept {
+    saved_ = pthread_getschedparam(pthread_self(), &policy_, &param_) == 0;
+  }
+  ~SchedulingGuard() {
+    if (saved_) pthread_setschedparam(pthread_self(), policy_, &param_);
+  }
+  SchedulingGuard(const SchedulingGuard&) = delete;
+  SchedulingGuard& operator=(const SchedulingGuard&) = delete;
+
+ private:
+  bool saved_{false};
+  int policy_{SCHED_OTHER};
+  sched_param param_{};
+};
 
 /// A tag for what the backend was doing when libfranka threw, for the message.
 enum class Step { Connect, Configure, Read, Plan, Motion, Recovery };
@@ -115,6 +135,9 @@ FrankaBackend::FrankaBackend(FrankaOptions options, Gripper* gripper)
 FrankaBackend::~FrankaBackend() = default;
 
 RunSummary FrankaBackend::run(CommandSource& source, CycleLog* log) {
+  // libfranka's control loop puts the calling thread at the highest SCHED_FIFO priority
+  // (control_loop.cpp) and leaves it there; the caller gets its own scheduling back.
+  const SchedulingGuard scheduling;
   RunRecorder recorder;
   std::vector<CycleRecord> records;
   Step step = Step::Connect;
