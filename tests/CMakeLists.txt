@@ -151,6 +151,7 @@ if(ERGOHAND_BUILD_EXAMPLES)
     target_include_directories(test_panda_sim PRIVATE ${PROJECT_SOURCE_DIR}/examples/quickstart)
     target_link_libraries(test_panda_sim PRIVATE ergohand_test_main ergohand_panda_sim
                                                  ergohand::optimizer)
+    target_compile_options(test_panda_sim PRIVATE $<$<CONFIG:Debug>:-O1>)  # as ergohand_panda_sim
     catch_discover_tests(test_panda_sim TEST_PREFIX "test_panda_sim:" PROPERTIES LABELS panda)
   endif()
   # (panda franka tests)

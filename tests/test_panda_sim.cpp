@@ -238,7 +238,11 @@ TEST_CASE("sim: the impedance law in the loop tracks a line and holds the target
   CHECK(s.max_commanded.v <= CartesianLimitsd::comfort().velocity * 1.001);
   // The measured end pose is the simulated robot's own (MuJoCo), not the command.
   CHECK(position_error(backend.plant().tcp_pose(), source.target()) <= 2e-3);
-  CHECK(backend.last_run().real_time_ratio > 1.0);
+#if defined(NDEBUG) && !defined(ERGOHAND_SANITIZED)
+  CHECK(backend.last_run().real_time_ratio > 1.0);  // Release: faster than real time
+#else
+  CHECK(backend.last_run().real_time_ratio > 0.0);
+#endif
   CHECK(backend.plant().holding());
 }
 

@@ -16,6 +16,9 @@ if(mujoco_FOUND)
   add_library(ergohand_panda_sim STATIC sim/panda_sim.cpp sim/sim_backend.cpp)
   target_link_libraries(ergohand_panda_sim PUBLIC ergohand_panda_core PRIVATE mujoco::mujoco
                                                                                ergohand_dev_flags)
+  # The 1 kHz loop (Eigen, the impedance law) at -O0 runs slower than real time under the
+  # sanitizers; -O1 keeps them effective (docs/panda.md §7.4).
+  target_compile_options(ergohand_panda_sim PRIVATE $<$<CONFIG:Debug>:-O1>)
 else()
   message(STATUS "ergohand: MuJoCo not found (libmujoco-dev, libqhull-dev): the sim backend and its tests are skipped")
 endif()
