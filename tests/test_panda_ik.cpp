@@ -15,6 +15,12 @@ using namespace ergohand::panda;
 
 namespace {
 
+#ifdef ERGOHAND_SANITIZED
+constexpr int kSanitizedDivisor = 4;  // Debug + sanitizers: IK is ~100× slower than Release
+#else
+constexpr int kSanitizedDivisor = 1;
+#endif
+
 Joints random_posture(std::mt19937_64& rng, double margin) {
   const JointLimits l = JointLimits::panda();
   Joints q;
@@ -38,7 +44,7 @@ TEST_CASE("IK: round trips from the start posture, errors recomputed by FK", "[p
   std::mt19937_64 rng(3);
   const Isometry3d FG = default_F_T_G();
   const IkOptions o;
-  for (int k = 0; k < 100; ++k) {
+  for (int k = 0; k < 100 / kSanitizedDivisor; ++k) {
     const Joints q = random_posture(rng, deg_to_rad(5.0));
     const Isometry3d target = tcp_pose(q, FG);
     const IkResult r = solve_ik(target, FG, libfranka_start_posture(), o);
@@ -59,7 +65,7 @@ TEST_CASE("IK: round trips from the start posture, errors recomputed by FK", "[p
 TEST_CASE("IK: >= 99.5 % success on random reachable poses (5 deg inside the limits)",
           "[panda][ik]") {
 #ifdef ERGOHAND_SANITIZED
-  constexpr int kPoses = 400;  // the sanitizer build is ~20x slower; Release runs all 10,000
+  constexpr int kPoses = 200;  // the sanitizer build (Debug) is ~100× slower; Release: 10,000
 #else
   constexpr int kPoses = 10000;
 #endif
@@ -105,7 +111,7 @@ TEST_CASE("IK: a seed outside the limits is clamped, a non-finite one replaced b
 TEST_CASE("IK: deterministic for a fixed random_seed", "[panda][ik]") {
   std::mt19937_64 rng(5);
   const Isometry3d FG = default_F_T_G();
-  for (int k = 0; k < 20; ++k) {
+  for (int k = 0; k < 20 / kSanitizedDivisor; ++k) {
     const Isometry3d target = tcp_pose(random_posture(rng, 0.1), FG);
     const IkResult a = solve_ik(target, FG, Joints::Zero());
     const IkResult b = solve_ik(target, FG, Joints::Zero());
