@@ -502,8 +502,11 @@ namespace {
 
 /// A stand-in for a whole idle Panda: the command port (TCP 1337) answers Connect and every
 /// setter with success, and a Move with `move_status`; a UDP stream sends an idle robot state
-/// every millisecond to the port the client announced. Byte layout of libfranka 0.9.2's
-/// research interface 5 (common/include/research_interface/robot/rbk_types.h and
+/// every millisecond to the port the client announced. With move_status 0 it runs the motion:
+/// "motion started", the Cartesian modes in the state, every UDP RobotCommand's O_T_EE_c
+/// (370 bytes: O_T_EE_c at 120, motion_generation_finished at 313) echoed as the measured and
+/// commanded pose, and after the finished command the idle modes and "success". Byte layout of
+/// libfranka 0.9.2's research interface 5 (common/include/research_interface/robot/rbk_types.h and
 /// service_types.h, all `#pragma pack(1)`): RobotState is 2373 bytes, with message_id at 0,
 /// O_T_EE at 8, F_T_NE at 520, tau_J_d at 1072, q at 1184, O_T_EE_c at 1944, robot_mode at
 /// 2364 (1 = idle); a response is the 12-byte header and a status byte. Commands: 1 Move,
@@ -553,6 +556,16 @@ class FakeRobot {
     std::lock_guard<std::mutex> lock(mutex_);
     return commands_;
   }
+  /// The finished flag of every motion command received over UDP, in order.
+  [[nodiscard]] std::vector<bool> motion_commands() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return motion_commands_;
+  }
+  /// O_T_EE_c of the first motion command (column-major).
+  [[nodiscard]] std::array<double, 16> first_command() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return first_command_;
+  }
   /// The payload of the last SetNEToEE (column-major NE_T_EE).
   [[nodiscard]] Eigen::Matrix4d ne_t_ee() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -580,8 +593,29 @@ class FakeRobot {
     }
     return got == n;
   }
+  void receive_commands() {
+    unsigned char cmd[370];
+    while (::recv(udp_, cmd, sizeof cmd, MSG_DONTWAIT) == static_cast<ssize_t>(sizeof cmd)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (motion_commands_.empty()) std::memcpy(first_command_.data(), cmd + 120, 128);
+      motion_commands_.push_back(cmd[313] != 0);
+      std::memcpy(state_.data() + 8, cmd + 120, 128);     // measured = commanded
+      std::memcpy(state_.data() + 1944, cmd + 120, 128);  // O_T_EE_c
+      if (cmd[313] != 0 && state_[2280] != 0) {
+        state_[2280] = 0;  // idle again
+        state_[2281] = 0;
+        state_[2364] = 1;
+        finish_pending_ = true;
+      }
+    }
+  }
   void send_state() {
     if (client_.sin_port == 0) return;
+    receive_commands();
+    if (finish_pending_ && connection_ >= 0) {
+      finish_pending_ = false;
+      reply(connection_, 1, motion_id_, 0);  // the Move's final response: success
+    }
     const auto now = std::chrono::steady_clock::now();
     if (now - last_sent_ < std::chrono::milliseconds(1)) return;
     last_sent_ = now;
@@ -607,6 +641,7 @@ class FakeRobot {
     socklen_t len = sizeof peer;
     const int c = ::accept(tcp_, reinterpret_cast<sockaddr*>(&peer), &len);
     if (c < 0) return;
+    connection_ = c;
     std::vector<unsigned char> buffer;
     while (!stop_) {
       unsigned char header[12];
@@ -637,6 +672,12 @@ class FakeRobot {
         std::memcpy(r + 13, &version, 2);
         if (::write(c, r, sizeof r) != static_cast<ssize_t>(sizeof r)) break;
         send_state();
+      } else if (command == 1 && move_status_ == 0) {
+        reply(c, command, id, 1);  // kMotionStarted
+        motion_id_ = id;
+        state_[2280] = 3;  // MotionGeneratorMode::kCartesianPosition
+        state_[2281] = 1;  // ControllerMode::kCartesianImpedance
+        state_[2364] = 2;  // RobotMode::kMove
       } else if (command == 1 && move_status_ != 1) {
         // A reflex during the motion comes after "motion started" (1); a refusal (3, 5, …)
         // comes at once.
@@ -653,6 +694,7 @@ class FakeRobot {
         reply(c, command, id, 0);
       }
     }
+    connection_ = -1;
     ::close(c);
   }
 
@@ -667,6 +709,11 @@ class FakeRobot {
   mutable std::mutex mutex_;
   std::vector<std::uint32_t> commands_;
   Eigen::Matrix4d ne_t_ee_{Eigen::Matrix4d::Zero()};
+  std::vector<bool> motion_commands_;  // one per UDP command: its finished flag
+  std::array<double, 16> first_command_{};
+  std::uint32_t motion_id_{0};
+  bool finish_pending_{false};
+  int connection_{-1};
   std::thread thread_;
 };
 
@@ -781,4 +828,40 @@ TEST_CASE("franka backend on a stand-in robot: a refused Move is aborted without
   const std::vector<std::uint32_t> commands = robot.commands();
   CHECK(commands == std::vector<std::uint32_t>{0, 4, 9, 8, 6, 1});
   CHECK(s.cycles == 0);
+}
+
+TEST_CASE("franka backend on a stand-in robot: a whole motion, from O_T_EE_c to MotionFinished") {
+  const IdleRobotPoses poses;
+  FakeRobot robot("127.0.0.9", poses.measured, poses.commanded, 0);
+  FrankaOptions o = valid();
+  o.host = "127.0.0.9";
+  o.enforce_realtime = false;
+  o.log_capacity_cycles = 100;
+  RecordingGripper gripper(true);
+  FrankaBackend backend(o, &gripper);
+  HoldSource source;  // holds the start for 10 ms, then finished
+  CountingLog log;
+  const RunSummary s = backend.run(source, &log);
+  INFO(s.message);
+  CHECK(s.status == RunStatus::Reached);
+  CHECK(s.message.empty());
+  // One callback per 1 ms state: t = 0, 1, …, 10 ms; the eleventh command is the finished one.
+  CHECK(s.cycles == 11);
+  CHECK(source.calls == 11);
+  CHECK(s.duration_s == Approx(0.010));
+  CHECK(s.overruns == 0);
+  CHECK(log.records == 11);
+  CHECK(s.limit_violations == 0);
+  CHECK(s.final_position_error_m < 1e-9);
+  // What reached the robot: first O_T_EE_c exactly as it reported it, the last one finished.
+  const std::vector<bool> sent = robot.motion_commands();
+  REQUIRE(sent.size() >= 11);
+  CHECK(std::count(sent.begin(), sent.end(), true) >= 1);
+  CHECK(sent.back());
+  CHECK_FALSE(sent.front());
+  const std::array<double, 16> first = robot.first_command();
+  const Eigen::Matrix4d first_pose = Eigen::Map<const Eigen::Matrix4d>(first.data());
+  CHECK(first_pose.isApprox(poses.commanded.matrix(), 1e-12));
+  const std::vector<std::uint32_t> commands = robot.commands();
+  CHECK(commands == std::vector<std::uint32_t>{0, 4, 9, 8, 6, 1});
 }
