@@ -1,10 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The sim backend (examples/panda/sim; docs/panda.md §7): the MJCF's kinematics against the
-// DH table, gravity compensation, the gripper and its load, bad model options, and the sim
-// taking the paper's six handover targets.
+// DH table, gravity compensation, the gripper and its load, bad model options, one control
+// cycle without allocation, and the sim taking the paper's six handover targets.
+// EIGEN_RUNTIME_NO_MALLOC is defined before any Eigen header; the global operator new is
+// replaced below (as in test_panda_controller.cpp).
+#define EIGEN_RUNTIME_NO_MALLOC
+#include "helpers/no_alloc.hpp"
+// helpers/no_alloc.hpp must come first: it redirects eigen_assert.
 #include <ergohand/handover_target.hpp>
 #include <ergohand/optimizer.hpp>
 #include <ergohand/trajectory.hpp>
+#include "controller.hpp"
 #include "kinematics.hpp"
 #include "motion.hpp"
 #include "paper_scenario.hpp"
@@ -15,9 +21,32 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <random>
 #include <string>
 #include <vector>
+
+namespace no_alloc {
+inline void* counted(std::size_t n) {
+  ++new_calls;
+  return std::malloc(n == 0 ? 1 : n);
+}
+inline void* counted_or_throw(std::size_t n) {
+  if (void* p = counted(n)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace no_alloc
+void* operator new(std::size_t n) { return no_alloc::counted_or_throw(n); }
+void* operator new[](std::size_t n) { return no_alloc::counted_or_throw(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace ergohand;
 using namespace ergohand::panda;
@@ -83,6 +112,31 @@ TEST_CASE("sim: gravity compensation holds the start posture with zero command")
   CHECK(s.time() == Approx(2.0).epsilon(1e-9));
   CHECK(drift < 1e-3);
   CHECK((s.q() - q0).cwiseAbs().maxCoeff() < 1e-3);
+}
+
+TEST_CASE("sim: one control cycle (sense, impedance law, actuate) allocates nothing") {
+  sim::PandaSim s;
+  const Joints q0 = libfranka_start_posture();
+  s.reset(q0);
+  ImpedanceController controller;
+  TrajectorySample<double> desired;
+  Isometry3d target = tcp_pose(q0, default_F_T_G());
+  target.translation().y() += 0.05;
+  desired.pose = target.matrix();
+  ImpedanceOutput out;
+  bool clamped = false;
+  const auto [eigen, news] = no_alloc::allocations_during([&] {
+    for (int k = 0; k < 200; ++k) {
+      const sim::Dynamics& dyn = s.sense();
+      const Joints q = s.q(), dq = s.dq();
+      (void)controller.step(q, dq, desired, q0, dyn.coriolis, &dyn.mass, out);
+      clamped = s.actuate(out.tau) || clamped;
+    }
+  });
+  CHECK(eigen == 0);
+  CHECK(news == 0);
+  CHECK_FALSE(clamped);
+  CHECK(position_error(s.tcp_pose(), tcp_pose(q0, default_F_T_G())) > 1e-3);  // it moved
 }
 
 TEST_CASE("sim: without gravity compensation of the object, the held object's weight moves it") {
