@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -330,3 +331,30 @@ TEST_CASE("--help names every request and answer field of the contract", "[panda
       CHECK_THAT(r.out, Contains(word));
   }
 }
+
+#if ERGOHAND_PANDA_HAVE_FRANKA
+TEST_CASE("move --backend franka without a robot: exit 1, the summary and the connection named",
+          "[panda][cli][move][franka]") {
+  json r = move_request();
+  r.erase("start_q_deg");
+  require_error(
+      run_cli({"move", "--backend", "franka", "--host", "127.0.0.1"}, move_request().dump()),
+      "start_q_deg", "not used by --backend franka");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Run run =
+      run_cli({"move", "--backend", "franka", "--host", "127.0.0.1", "--no-realtime"}, r.dump());
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO("stdout: " << run.out << "\nstderr: " << run.err);
+  CHECK(elapsed < 5.0);
+  CHECK(run.exit_code == 1);
+  REQUIRE(lines_of(run.out).size() == 1);
+  const json s = json::parse(run.out);
+  CHECK(s["status"] == "aborted");
+  CHECK(s["cycles"] == 0);
+  CHECK(s["final_position_error_m"].is_null());
+  REQUIRE(lines_of(run.err).size() == 1);
+  CHECK_THAT(run.err, StartsWith("error: franka: aborted: ") && Contains("127.0.0.1"));
+  CHECK_THAT(run.err, !StartsWith("error: franka: aborted: franka: "));
+}
+#endif

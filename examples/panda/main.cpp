@@ -97,7 +97,10 @@ int run_move_command(const MoveCommandLine& cl) {
     throw Failure("--log", "cannot write " + ergohand::cli::quote(cl.log), kExitInternal);
   ergohand::cli::Output(std::string()).write_line(summary_to_json(s));
   if (s.status == ergohand::panda::RunStatus::Reached) return kExitOk;
-  throw Failure(cl.backend, std::string(to_string(s.status)) + ": " + s.message, kExitInternal);
+  // "error: <backend>: <status>: <message>", without the backend's own "<backend>: " prefix.
+  std::string message = s.message;
+  if (message.rfind(cl.backend + ": ", 0) == 0) message.erase(0, cl.backend.size() + 2);
+  throw Failure(cl.backend, std::string(to_string(s.status)) + ": " + message, kExitInternal);
 }
 
 int run(int argc, char** argv) {

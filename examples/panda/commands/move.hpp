@@ -216,8 +216,8 @@ class JsonLinesLog final : public CycleLog {
   if (cl.backend == "dry") {
     DryOptions o;
     o.F_T_G = r.options.F_T_G;
-    DryBackend dry(r.start_q, o);
-    return dry.run(source, log);
+    DryBackend backend(r.start_q, o);
+    return backend.run(source, log);
   }
 #if ERGOHAND_PANDA_HAVE_SIM
   if (cl.backend == "sim") {
@@ -226,8 +226,8 @@ class JsonLinesLog final : public CycleLog {
     if (r.scene.has_obj_T_G) o.model.G_T_obj = r.scene.handover.obj_T_G.inverse();
     o.gains = r.gains;
     o.start_q = r.start_q;
-    sim::SimBackend sim(o);
-    return sim.run(source, log);
+    sim::SimBackend backend(o);
+    return backend.run(source, log);
   }
 #endif
 #if ERGOHAND_PANDA_HAVE_FRANKA
@@ -243,8 +243,8 @@ class JsonLinesLog final : public CycleLog {
         o.cartesian_stiffness[static_cast<std::size_t>(i + 3)] = r.gains.rotational_stiffness;
       }
     }
-    FrankaBackend franka(o);
-    return franka.run(source, log);
+    FrankaBackend backend(o);
+    return backend.run(source, log);
   }
 #endif
   throw Failure("--backend", backend_missing(cl.backend));
