@@ -244,6 +244,8 @@ TEST_CASE("IK options: invalid values name the field", "[panda][ik]") {
         "ik.null_space_rounds: must be >= 0");
   CHECK(reason_for([](IkOptions& o) { o.max_step = 0; }) == "ik.max_step: must be > 0 rad");
   CHECK(reason_for([](IkOptions& o) { o.q_ref(2) = std::nan(""); }) == "ik.q_ref: must be finite");
+  CHECK(reason_for([](IkOptions& o) { std::swap(o.limits.q_min(1), o.limits.q_max(1)); }) ==
+        "ik.limits: q_min must be finite and below q_max for every joint");
   // check_reachability validates too.
   IkOptions o;
   o.restarts = -2;

@@ -4,10 +4,10 @@
 /// moves (docs/panda.md §3). The solver is Levenberg–Marquardt on the 6-D pose error
 /// e = (p* − p; log(R*·Rᵀ)) in R, with the analytic geometric Jacobian (kinematics.hpp), the
 /// joints clamped to [q_min + margin, q_max − margin] (a joint that sits on its bound and is
-/// pushed outwards drops out of the step), and a null-space term that pulls the redundant
-/// seventh degree of freedom toward a reference posture q_ref. Attempts start from the seed,
-/// then from q_ref, then from deterministic pseudo-random postures inside the limits (a fixed
-/// random_seed gives the same answer every time).
+/// pushed outwards drops out of the step); once the pose is reached, null-space steps move the
+/// redundant seventh degree of freedom toward a reference posture q_ref. Attempts start from
+/// the seed, then from q_ref, then from deterministic pseudo-random postures inside the limits (a
+/// fixed random_seed gives the same answer every time).
 #pragma once
 
 #include "kinematics.hpp"
@@ -43,6 +43,9 @@ struct IkOptions {
   void validate() const {
     const auto fail = [](const char* f, const char* r) { throw Error(std::string("ik.") + f, r); };
     if (!q_ref.allFinite()) fail("q_ref", "must be finite");
+    if (!(limits.q_min.allFinite() && limits.q_max.allFinite() &&
+          (limits.q_min.array() < limits.q_max.array()).all()))
+      fail("limits", "q_min must be finite and below q_max for every joint");
     if (!(margin >= 0.0)) fail("margin", "must be >= 0 rad");
     if (!((limits.q_max - limits.q_min).array() > 2.0 * margin).all())
       fail("margin", "leaves no room between the joint limits");
@@ -289,8 +292,9 @@ struct Reachability {
     os << "position out of workspace: the TCP would be " << dist
        << " m from the shoulder (joint 2 at z = " << kDhTable[0].d << " m), beyond the reach of "
        << reach << " m";
-    out.ik.q = o.q_ref;
-    out.ik.margins = joint_margins(o.q_ref, o.limits);
+    const Joints lo = o.limits.q_min.array() + o.margin, hi = o.limits.q_max.array() - o.margin;
+    out.ik.q = o.q_ref.cwiseMax(lo).cwiseMin(hi);
+    out.ik.margins = joint_margins(out.ik.q, o.limits);
     out.ik.position_error_m = dist - reach;
     out.ik.reason = "position out of workspace";
     out.message = os.str();
