@@ -223,17 +223,19 @@ TEST_CASE("franka options: every bad option is refused with its field") {
   SECTION("cutoff above 1000 Hz") {
     o.cutoff_frequency_hz = 1500.0;
     expected_field = "cutoff_frequency_hz";
-    expected_text = "got 1500";
+    expected_text = "Hz (1000 turns libfranka's filter off), got 1500";
   }
   SECTION("cutoff NaN") {
     o.cutoff_frequency_hz = std::numeric_limits<double>::quiet_NaN();
     expected_field = "cutoff_frequency_hz";
-    expected_text = "must be in [1, 1000] Hz";
+    expected_text = "must be in [1, 1000] Hz (1000 turns libfranka's filter off), got nan";
   }
   SECTION("translational stiffness above 3000 N/m") {
     o.cartesian_stiffness[1] = 3500.0;
     expected_field = "cartesian_stiffness[1]";
-    expected_text = "cartesian_stiffness[1]: must be in [10, 3000] N/m";
+    expected_text =
+        "cartesian_stiffness[1]: must be in [10, 3000] N/m (libfranka setCartesianImpedance), got "
+        "3500";
   }
   SECTION("rotational stiffness below 1 Nm/rad") {
     o.cartesian_stiffness[5] = 0.5;
@@ -248,12 +250,17 @@ TEST_CASE("franka options: every bad option is refused with its field") {
   SECTION("an upper torque threshold below the lower") {
     o.collision.upper_torque_nm[6] = 5.0;
     expected_field = "collision.upper_torque_nm[6]";
-    expected_text = "must be finite and at least the lower threshold 12";
+    expected_text = "must be finite and at least the lower threshold 12 [Nm], got 5";
   }
   SECTION("an upper force threshold that is infinite") {
     o.collision.upper_force[2] = std::numeric_limits<double>::infinity();
     expected_field = "collision.upper_force[2]";
     expected_text = "at least the lower threshold";
+  }
+  SECTION("a log buffer of more than an hour") {
+    o.log_capacity_cycles = kMaxLogCycles + 1;
+    expected_field = "log_capacity_cycles";
+    expected_text = "log_capacity_cycles: must be at most 3600000 (one hour at 1 kHz), got 3600001";
   }
   SECTION("a negative force threshold") {
     o.collision.lower_force[0] = -1.0;

@@ -32,6 +32,13 @@ namespace {
   throw Error(field, reason);
 }
 
+/// A number as a message shows it: "1500", "0.5", "nan".
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 std::string indexed(const char* name, std::size_t i) {
   return std::string(name) + "[" + std::to_string(i) + "]";
 }
@@ -43,12 +50,11 @@ void check_thresholds(const std::array<double, N>& lower, const std::array<doubl
     const std::string lo = std::string("collision.") + lower_name;
     const std::string up = std::string("collision.") + upper_name;
     if (!std::isfinite(lower[i]) || lower[i] <= 0.0)
-      fail(indexed(lo.c_str(), i), "must be a finite positive threshold [" + std::string(unit) +
-                                       "], got " + std::to_string(lower[i]));
+      fail(indexed(lo.c_str(), i),
+           "must be a finite positive threshold [" + std::string(unit) + "], got " + num(lower[i]));
     if (!std::isfinite(upper[i]) || upper[i] < lower[i])
       fail(indexed(up.c_str(), i), "must be finite and at least the lower threshold " +
-                                       std::to_string(lower[i]) + " [" + unit + "], got " +
-                                       std::to_string(upper[i]));
+                                       num(lower[i]) + " [" + unit + "], got " + num(upper[i]));
   }
 }
 
@@ -106,7 +112,7 @@ void validate(const FrankaOptions& o) {
   if (!(o.cutoff_frequency_hz >= 1.0 && o.cutoff_frequency_hz <= 1000.0))
     fail("cutoff_frequency_hz",
          "must be in [1, 1000] Hz (1000 turns libfranka's filter off), got " +
-             std::to_string(o.cutoff_frequency_hz));
+             num(o.cutoff_frequency_hz));
   for (std::size_t i = 0; i < 6; ++i) {
     const bool translational = i < 3;
     const double lo = translational ? 10.0 : 1.0, hi = translational ? 3000.0 : 300.0;
@@ -115,12 +121,16 @@ void validate(const FrankaOptions& o) {
       fail(indexed("cartesian_stiffness", i),
            "must be in [" + std::to_string(static_cast<int>(lo)) + ", " +
                std::to_string(static_cast<int>(hi)) + "] " + (translational ? "N/m" : "Nm/rad") +
-               " (libfranka setCartesianImpedance), got " + std::to_string(k));
+               " (libfranka setCartesianImpedance), got " + num(k));
   }
   check_thresholds(o.collision.lower_torque_nm, o.collision.upper_torque_nm, "lower_torque_nm",
                    "upper_torque_nm", "Nm");
   check_thresholds(o.collision.lower_force, o.collision.upper_force, "lower_force", "upper_force",
                    "N or Nm");
+  if (o.log_capacity_cycles > kMaxLogCycles)
+    fail("log_capacity_cycles", "must be at most " + std::to_string(kMaxLogCycles) +
+                                    " (one hour at 1 kHz), got " +
+                                    std::to_string(o.log_capacity_cycles));
 }
 
 FrankaBackend::FrankaBackend(FrankaOptions options, Gripper* gripper)

@@ -62,9 +62,13 @@ struct FrankaOptions {
   /// is ready for the next motion. The motion itself is not resumed. Off unless requested.
   bool automatic_error_recovery{false};
   /// How many cycle records the --log buffer holds (preallocated before the motion: the 1 kHz
-  /// loop does not allocate); later cycles are counted, not logged. 120 000 = 2 min.
+  /// loop does not allocate); later cycles are counted, not logged. 120 000 = 2 min, about
+  /// 47 MB; at most kMaxLogCycles.
   std::size_t log_capacity_cycles{120000};
 };
+
+/// The largest FrankaOptions::log_capacity_cycles: one hour at 1 kHz.
+inline constexpr std::size_t kMaxLogCycles = 3600000;
 
 /// Checks every option; throws Error(field, reason), e.g. Error("host", "is empty: …").
 void validate(const FrankaOptions& options);
