@@ -872,3 +872,46 @@ TEST_CASE("franka backend on a stand-in robot: a whole motion, from O_T_EE_c to 
   const std::vector<std::uint32_t> commands = robot.commands();
   CHECK(commands == std::vector<std::uint32_t>{0, 4, 9, 8, 6, 1});
 }
+
+namespace {
+
+/// Jumps 1 cm along x after 2 ms and stays there until 20 ms: far above the Panda's
+/// acceleration and jerk limits in one cycle (a broken stream).
+class JumpSource final : public CommandSource {
+ public:
+  StartResult begin(const RobotState& start) override {
+    start_ = start.R_T_G;
+    return {};
+  }
+  void next(const RobotState& state, Command& out) noexcept override {
+    Isometry3d T = start_;
+    if (state.t_s > 0.0015) T.translation().x() += 0.01;
+    out.sample.pose = T.matrix();
+    out.finished = state.t_s >= 0.02;
+  }
+
+ private:
+  Isometry3d start_{Isometry3d::Identity()};
+};
+
+}  // namespace
+
+TEST_CASE("franka backend on a stand-in robot: a stream that breaks the rules is rejected") {
+  const IdleRobotPoses poses;
+  FakeRobot robot("127.0.0.10", poses.measured, poses.commanded, 0);
+  FrankaOptions o = valid();
+  o.host = "127.0.0.10";
+  o.enforce_realtime = false;
+  FrankaBackend backend(o);
+  JumpSource source;
+  const RunSummary s = backend.run(source, nullptr);
+  INFO(s.message);
+  CHECK(s.status == RunStatus::Rejected);
+  CHECK(s.limit_violations > 0);
+  CHECK(s.max_commanded.v == Approx(10.0));  // 1 cm in 1 ms
+  CHECK_THAT(s.message,
+             Catch::Matchers::StartsWith("franka: the command stream broke the robot's rules "
+                                         "(libfranka's rate limiter was on): "));
+  CHECK_THAT(s.message, Catch::Matchers::Contains("cycle 2: velocity 10 > 1.7 (m/s)"));
+  CHECK(s.cycles == 21);
+}

@@ -223,9 +223,8 @@ RunSummary FrankaBackend::run(CommandSource& source, CycleLog* log) {
             << " moved between reading its state and the start of the motion; nothing was sent";
       } else if (checker.violation_count() > 0) {
         status = RunStatus::Rejected;
-        msg << "franka: the command stream broke " << checker.violation_count()
-            << " rule(s) (libfranka's rate limiter " << (options_.limit_rate ? "was" : "was not")
-            << " on): " << checker.report();
+        msg << "franka: the command stream broke the robot's rules (libfranka's rate limiter "
+            << (options_.limit_rate ? "was" : "was not") << " on): " << checker.report();
       }
       if (cycle.unlogged() > 0)
         msg << (msg.tellp() > 0 ? "; " : "") << cycle.unlogged() << " cycles not logged";
