@@ -105,8 +105,16 @@ TEST_CASE("the 170 degree turn is a turn of the gripper and needs no limit", "[p
   CHECK(rad_to_deg(rotation_error(T0, target)) == Approx(170.0).margin(1e-6));
   const MovePlan p = plan_move(libfranka_start_posture(), MoveGoal::backed_off(target));
   REQUIRE(p.ok());
-  // The comfort limit of 0.5 rad/s makes the turn take several seconds.
+  // The comfort limit of 0.5 rad/s (0.45 planned) makes the turn take several seconds, but
+  // the double-S profile cruises near it rather than peaking once.
   CHECK(p.t_transfer > deg_to_rad(170.0) / 0.5);
+  CHECK(p.t_transfer < deg_to_rad(170.0) / 0.45 + 2.0);
+  MoveSource source(MoveGoal::backed_off(target), MoveOptions{});
+  DryBackend dry(libfranka_start_posture());
+  const RunSummary s = dry.run(source, nullptr);
+  REQUIRE(s.status == RunStatus::Reached);
+  CHECK(s.max_commanded.w > 0.9 * 0.45);
+  CHECK(s.max_commanded.w <= 0.45 + 1e-9);
   CHECK(joint_margins(p.approach_q, JointLimits::panda()).minCoeff() >= deg_to_rad(2.0) - 1e-9);
 }
 

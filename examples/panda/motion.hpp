@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// The handover move (docs/panda.md §6): from the start posture to the approach pose in joint
-/// space (a quintic s(t) from start_q to the IK solution of the approach pose; its FK is the
+/// space (a double-S s(t) from start_q to the IK solution of the approach pose; its FK is the
 /// Cartesian command), a straight Cartesian line (ergohand::PoseTrajectory) to the target,
 /// a hold, then optionally release and a straight retreat. Both legs are time-scaled so that
 /// every 1 kHz command keeps the Cartesian limits given and a fraction of the joint limits by
@@ -62,6 +62,7 @@ struct MovePlan {
   double t_release{0.0};   ///< end of the wait after the release (= t_hold without release)
   double t_retreat{0.0};   ///< end of the retreat (= t_release without release)
   double t_end{0.0};       ///< the last command (after settle_s)
+  ergohand::detail::JerkProfile<double> transfer;  ///< s(t) of the joint-space leg, 0 → 1
   PoseTrajectoryd line, retreat_line;
   std::vector<Joints> line_q, retreat_q;  ///< IK along the lines, one per ms
   [[nodiscard]] bool ok() const noexcept { return status == MoveStatus::Planned; }
@@ -114,35 +115,52 @@ struct MovePlan {
   }
   p.approach_q = p.line_q.front();
   p.target_q = p.line_q.back();
-  // Transfer duration: the joint bounds of the quintic (peaks 1.875, 5.7735, 60 × Δ/Tⁿ), then
-  // the Cartesian peaks of the 1 kHz stream, which scale as 1/T, 1/T², 1/T³.
+  // Transfer: s from 0 to 1 by the time-optimal double-S profile under limits on ṡ, s̈, s⃛,
+  // first those that keep every joint within joint_fraction of its limits; then each is cut by
+  // its ratio of the 1 kHz stream's Cartesian peaks (5.1) to safety × limits until all are
+  // within; if that stalls, the whole profile is slowed uniformly (limits × c, c², c³: the
+  // same profile, stretched by 1/c in time, whose peaks scale as c, c², c³).
   const Joints delta = (p.approach_q - start_q).cwiseAbs();
-  double T = 0.0;
   const JointLimits& jl = o.joint_limits;
   const double f = o.joint_fraction;
-  for (int i = 0; i < 7; ++i)
-    T = std::max({T, 1.875 * delta(i) / (f * jl.dq_max(i)),
-                  std::sqrt(5.7735 * delta(i) / (f * jl.ddq_max(i))),
-                  std::cbrt(60.0 * delta(i) / (f * jl.dddq_max(i)))});
+  ergohand::detail::AxisLimits<double> sl{1e3, 1e6, 1e9};
+  for (int i = 0; i < 7; ++i) {
+    if (!(delta(i) > 0.0)) continue;
+    sl.v = std::min(sl.v, f * jl.dq_max(i) / delta(i));
+    sl.a = std::min(sl.a, f * jl.ddq_max(i) / delta(i));
+    sl.j = std::min(sl.j, f * jl.dddq_max(i) / delta(i));
+  }
   if (delta.maxCoeff() > 0.0) {
-    T = std::max(T, 0.1);
-    for (int it = 0; it < 6; ++it) {
-      const Isometry3d start_pose = tcp_pose(start_q, o.F_T_G);
+    const Isometry3d start_pose = tcp_pose(start_q, o.F_T_G);
+    bool within = false;
+    for (int it = 0; it < 24 && !within; ++it) {
+      p.transfer = ergohand::detail::plan_axis(0.0, 0.0, 0.0, 1.0, sl);
       CommandChecker c(start_pose, start_q, o.limits, jl);
       TrajectorySample<double> smp;
       Joints q;
-      const long n = static_cast<long>(std::ceil(T / kControlPeriod)) + 1;
+      const long n = static_cast<long>(std::ceil(p.transfer.duration() / kControlPeriod)) + 1;
       for (long k = 0; k <= n; ++k) {
-        detail::sample_transfer(start_q, p.approach_q, T, static_cast<double>(k) * kControlPeriod,
-                                o.F_T_G, smp, q);
+        detail::sample_transfer(start_q, p.approach_q, p.transfer,
+                                static_cast<double>(k) * kControlPeriod, o.F_T_G, smp, q);
         c.command(smp.pose);
       }
-      const double r = detail::peak_ratio(c.max_commanded(), o.limits, o.safety);
-      if (r <= 1.0) break;
-      T *= r * 1.01;
+      const std::array<double, 3> r = detail::peak_ratios(c.max_commanded(), o.limits, o.safety);
+      within = r[0] <= 1.0 && r[1] <= 1.0 && r[2] <= 1.0;
+      if (within) break;
+      if (it < 12) {
+        if (r[0] > 1.0) sl.v /= 1.01 * r[0];
+        if (r[1] > 1.0) sl.a /= 1.01 * r[1];
+        if (r[2] > 1.0) sl.j /= 1.01 * r[2];
+      } else {
+        const double cut = 1.0 / (1.01 * std::max({r[0], std::sqrt(r[1]), std::cbrt(r[2]), 1.0}));
+        sl = {sl.v * cut, sl.a * cut * cut, sl.j * cut * cut * cut};
+      }
     }
+    if (!within)
+      return fail(MoveStatus::PlanFailed,
+                  "transfer: no time scaling keeps the Cartesian limits of the joint-space leg");
   }
-  p.t_transfer = std::ceil(T / kControlPeriod) * kControlPeriod;
+  p.t_transfer = std::ceil(p.transfer.duration() / kControlPeriod) * kControlPeriod;
   p.t_approach = p.t_transfer + p.line.duration();
   p.t_hold = p.t_approach + o.hold_s;
   p.t_release = p.t_retreat = p.t_hold;
@@ -170,7 +188,7 @@ inline void sample_move(const MovePlan& p, double t, Command& out) noexcept {
   out.has_q_d = true;
   if (t < p.t_transfer) {
     out.phase = Phase::Transfer;
-    detail::sample_transfer(p.start_q, p.approach_q, p.t_transfer, t, p.options.F_T_G, out.sample,
+    detail::sample_transfer(p.start_q, p.approach_q, p.transfer, t, p.options.F_T_G, out.sample,
                             out.q_d);
   } else if (t < p.t_approach) {
     out.phase = Phase::Approach;

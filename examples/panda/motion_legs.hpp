@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
 /// The pieces of the handover move (docs/panda.md §6; the planner is motion.hpp): its goal and
-/// options, the joint-space leg (a quintic in s from one posture to another, sampled as the
-/// TCP's pose, twist and acceleration) and the straight Cartesian lines (PoseTrajectory) with
-/// IK every millisecond by continuation, time-scaled to keep the joint rate limits.
+/// options, the joint-space leg (a double-S profile in s from one posture to another, sampled
+/// as the TCP's pose, twist and acceleration) and the straight Cartesian lines (PoseTrajectory)
+/// with IK every millisecond by continuation, time-scaled to keep the joint rate limits.
 #pragma once
 
+#include <ergohand/detail/jerk_profile.hpp>
 #include <ergohand/trajectory.hpp>
 #include <ergohand/types.hpp>
 #include "backend.hpp"
@@ -16,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -85,31 +87,17 @@ struct MoveOptions {
 
 namespace detail {
 
-/// Quintic s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ and its first three τ-derivatives.
-inline void quintic(double tau, double& s, double& ds, double& dds, double& ddds) noexcept {
-  tau = std::clamp(tau, 0.0, 1.0);
-  const double t2 = tau * tau, u = 1.0 - tau;
-  s = t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2);
-  ds = 30.0 * t2 * u * u;
-  dds = 60.0 * tau * u * (1.0 - 2.0 * tau);
-  ddds = 60.0 * (1.0 - 6.0 * tau + 6.0 * t2);
-}
-
-/// The joint-space leg at time t ∈ [0, T]: q and the TCP sample (pose, twist, acceleration with
-/// J̇·q̇ by a central difference, jerk ≈ J·q⃛). Real-time: yes.
-inline void sample_transfer(const Joints& q0, const Joints& q1, double T, double t,
+/// The joint-space leg at time t: q = q0 + s(t)·(q1 − q0) with s from `prof` (a double-S
+/// profile from 0 to 1, at rest at both ends), and the TCP sample (pose, twist J·q̇,
+/// acceleration J·q̈ + J̇·q̇ with J̇·q̇ by a central difference, jerk ≈ J·q⃛). Real-time: yes.
+inline void sample_transfer(const Joints& q0, const Joints& q1,
+                            const ergohand::detail::JerkProfile<double>& prof, double t,
                             const Isometry3d& F_T_G, TrajectorySample<double>& out,
                             Joints& q) noexcept {
-  double s = 1.0, ds = 0.0, dds = 0.0, ddds = 0.0;
-  if (T > 0.0) {
-    quintic(t / T, s, ds, dds, ddds);
-    ds /= T;
-    dds /= T * T;
-    ddds /= T * T * T;
-  }
+  const ergohand::detail::AxisState<double> s = prof.at(t);
   const Joints dq_path = q1 - q0;
-  q = q0 + s * dq_path;
-  const Joints dq = ds * dq_path, ddq = dds * dq_path, dddq = ddds * dq_path;
+  q = q0 + s.p * dq_path;
+  const Joints dq = s.v * dq_path, ddq = s.a * dq_path, dddq = s.j * dq_path;
   Isometry3d T_G, T_unused;
   Jacobian J, Jp, Jm;
   tcp_pose_and_jacobian(q, F_T_G, T_G, J);
@@ -128,12 +116,13 @@ inline void sample_transfer(const Joints& q0, const Joints& q1, double T, double
   out.angular_jerk = Jk.tail<3>();
 }
 
-/// Largest ratio of a commanded backward-Euler peak to safety × its limit.
-inline double peak_ratio(const CommandStats& m, const CartesianLimits<double>& l, double safety) {
-  return std::max({m.v / (safety * l.velocity), std::sqrt(m.a / (safety * l.acceleration)),
-                   std::cbrt(m.j / (safety * l.jerk)), m.w / (safety * l.angular_velocity),
-                   std::sqrt(m.alpha / (safety * l.angular_acceleration)),
-                   std::cbrt(m.zeta / (safety * l.angular_jerk))});
+/// Ratios of the commanded backward-Euler peaks to safety × their limits: velocity,
+/// acceleration, jerk (each the larger of the translational and the rotational one).
+inline std::array<double, 3> peak_ratios(const CommandStats& m, const CartesianLimits<double>& l,
+                                         double safety) {
+  return {std::max(m.v / l.velocity, m.w / l.angular_velocity) / safety,
+          std::max(m.a / l.acceleration, m.alpha / l.angular_acceleration) / safety,
+          std::max(m.j / l.jerk, m.zeta / l.angular_jerk) / safety};
 }
 
 /// %.4g of x.
