@@ -355,8 +355,8 @@ TEST_CASE("sim: a source that never finishes is aborted at max_duration_s") {
 namespace {
 
 /// One of the paper's six handovers: the gripper poses from Eq. (1) (handover_target.hpp) for
-/// the optimiser's hand pose. The gripper comes at the object horizontally from the robot's
-/// side: z_G along the object's −x, fingers closing along its y (obj_T_G = RotY(−90°)).
+/// the optimiser's hand pose, with the quickstart's grip (paper::grip_from_robot_side: from
+/// the robot's side, 30° down, fingers closing along R's y).
 struct PaperHandover {
   double stature, y_task;
   HandoverTarget<double> target;
@@ -373,7 +373,8 @@ std::vector<PaperHandover> paper_handovers() {
       HandoverScene<double> scene;
       scene.R_T_B = paper::robot_T_body(stature);
       scene.H_T_obj = object_pose_in_hand(problem.task);
-      scene.obj_T_G = Isometry3d(Eigen::AngleAxisd(-kPi<double> / 2, Eigen::Vector3d::UnitY()));
+      const Isometry3d R_T_obj = handover_target(scene, s.hand_pose).R_T_obj;  // any grip
+      scene.obj_T_G = paper::grip_from_robot_side(R_T_obj);
       out.push_back({stature, y_task, handover_target(scene, s.hand_pose)});
     }
   return out;

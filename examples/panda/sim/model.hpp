@@ -72,10 +72,12 @@ struct ModelOptions {
   double object_mass_kg = 0.2;
   Isometry3d G_T_obj = Isometry3d::Identity();
   Eigen::Vector3d object_half_size_m{0.03, 0.03, 0.05};
-  /// Joint armature [kg·m²] (reflected rotor inertia) and viscous damping [N·m·s/rad], the
-  /// same on every joint (the MuJoCo Menagerie Panda's values).
+  /// Joint armature [kg·m²] (reflected rotor inertia, the MuJoCo Menagerie Panda's 0.1) and
+  /// viscous damping [N·m·s/rad], the same on every joint. Damping 0 by default: the Panda
+  /// compensates its joint friction itself (FCI: torque commands are gravity- and
+  /// friction-compensated); a positive value models friction it leaves uncompensated.
   double armature = 0.1;
-  double damping = 1.0;
+  double damping = 0.0;
   double timestep_s = 1e-3;  ///< integrator step [s]; the backends run at kControlPeriod
 };
 
