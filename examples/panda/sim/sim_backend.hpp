@@ -15,6 +15,7 @@
 #include "../kinematics.hpp"
 #include "panda_sim.hpp"
 
+#include <cmath>
 #include <string>
 
 namespace ergohand::panda::sim {
