@@ -300,7 +300,7 @@ TEST_CASE("sim: the impedance law in the loop tracks a line and holds the target
   CHECK(backend.plant().holding());
 }
 
-TEST_CASE("sim: a source that refuses to start is unreachable; a broken rule is rejected") {
+TEST_CASE("sim: a source that refuses to start is unreachable, a broken rule is rejected") {
   sim::SimBackend backend;
   struct Refusing final : CommandSource {
     StartResult begin(const RobotState&) override { return {false, "target: out of reach"}; }
