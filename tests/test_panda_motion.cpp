@@ -21,6 +21,15 @@ using ergohand::test::error_of;
 
 namespace {
 
+// Debug + sanitizers run a move a few hundred times slower than Release: there, only the
+// Panda's own limits (moves of about 4 s instead of 9), two of the four targets, and no second
+// whole move for the 170° turn.
+#ifdef ERGOHAND_SANITIZED
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 Eigen::Matrix3d rot(double deg, const Eigen::Vector3d& axis) {
   return Eigen::AngleAxisd(deg_to_rad(deg), axis.normalized()).toRotationMatrix();
 }
@@ -63,8 +72,11 @@ struct CountingLog final : CycleLog {
 
 TEST_CASE("moves that need large turns keep every 1 kHz rule and end at rest at the target",
           "[panda][motion]") {
-  const auto limit_set = GENERATE(0, 1);  // 0: comfort (the default), 1: the Panda's own
-  for (const auto& [name, target] : targets()) {
+  const int limit_set = kSanitized ? 1 : GENERATE(0, 1);  // 0: comfort (default), 1: Panda's
+  const auto all = targets();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (kSanitized && i % 2 == 1) continue;  // there: the +170° turn and the forward approach
+    const auto& [name, target] = all[i];
     INFO(name << (limit_set ? ", the Panda's limits" : ", comfort limits"));
     MoveOptions o;
     if (limit_set == 1) o.limits = CartesianLimits<double>::panda();
@@ -109,6 +121,7 @@ TEST_CASE("the 170 degree turn is a turn of the gripper and needs no limit", "[p
   // the double-S profile cruises near it rather than peaking once.
   CHECK(p.t_transfer > deg_to_rad(170.0) / 0.5);
   CHECK(p.t_transfer < deg_to_rad(170.0) / 0.45 + 2.0);
+  if (kSanitized) return;
   MoveSource source(MoveGoal::backed_off(target), MoveOptions{});
   DryBackend dry(libfranka_start_posture());
   const RunSummary s = dry.run(source, nullptr);
@@ -122,6 +135,7 @@ TEST_CASE("release and retreat after the hold", "[panda][motion]") {
   const Isometry3d target = targets()[2].second;
   MoveOptions o;
   o.release = true;
+  if (kSanitized) o.limits = CartesianLimits<double>::panda();
   o.hold_s = 0.3;
   MoveSource source(MoveGoal::backed_off(target, 0.10, 0.15), o);
   DryBackend dry(libfranka_start_posture());
@@ -144,6 +158,7 @@ TEST_CASE("release and retreat after the hold", "[panda][motion]") {
 TEST_CASE("MoveSource flags the end of the hold once and finishes at t_end", "[panda][motion]") {
   MoveOptions o;
   o.hold_s = 0.2;
+  if (kSanitized) o.limits = CartesianLimits<double>::panda();
   MoveSource source(MoveGoal::backed_off(targets()[2].second), o);
   RobotState st;
   st.q = libfranka_start_posture();

@@ -46,6 +46,7 @@ class DryBackend final : public Backend {
     ik_.restarts = 0;
     ik_.position_tolerance = ik_.rotation_tolerance = o.ik_tolerance;
     ik_.null_space_gain = 0.0;
+    ik_.null_space_rounds = 0;
   }
 
   [[nodiscard]] RunSummary run(CommandSource& source, CycleLog* log) override {

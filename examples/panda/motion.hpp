@@ -136,14 +136,10 @@ struct MovePlan {
     for (int it = 0; it < 24 && !within; ++it) {
       p.transfer = ergohand::detail::plan_axis(0.0, 0.0, 0.0, 1.0, sl);
       CommandChecker c(start_pose, start_q, o.limits, jl);
-      TrajectorySample<double> smp;
-      Joints q;
       const long n = static_cast<long>(std::ceil(p.transfer.duration() / kControlPeriod)) + 1;
-      for (long k = 0; k <= n; ++k) {
-        detail::sample_transfer(start_q, p.approach_q, p.transfer,
-                                static_cast<double>(k) * kControlPeriod, o.F_T_G, smp, q);
-        c.command(smp.pose);
-      }
+      for (long k = 0; k <= n; ++k)
+        c.command(detail::transfer_pose(start_q, p.approach_q, p.transfer,
+                                        static_cast<double>(k) * kControlPeriod, o.F_T_G));
       const std::array<double, 3> r = detail::peak_ratios(c.max_commanded(), o.limits, o.safety);
       within = r[0] <= 1.0 && r[1] <= 1.0 && r[2] <= 1.0;
       if (within) break;

@@ -116,6 +116,13 @@ inline void sample_transfer(const Joints& q0, const Joints& q1,
   out.angular_jerk = Jk.tail<3>();
 }
 
+/// Only the pose of sample_transfer (R_T_G as a 4 × 4 matrix). Real-time: yes.
+[[nodiscard]] inline Eigen::Matrix4d transfer_pose(
+    const Joints& q0, const Joints& q1, const ergohand::detail::JerkProfile<double>& prof, double t,
+    const Isometry3d& F_T_G) noexcept {
+  return tcp_pose(q0 + prof.at(t).p * (q1 - q0), F_T_G).matrix();
+}
+
 /// Ratios of the commanded backward-Euler peaks to safety × their limits: velocity,
 /// acceleration, jerk (each the larger of the translational and the rotational one).
 inline std::array<double, 3> peak_ratios(const CommandStats& m, const CartesianLimits<double>& l,
@@ -152,6 +159,7 @@ inline std::string plan_line(const Isometry3d& from, const Isometry3d& to, const
   CartesianLimits<double> l = scaled(o.limits, o.safety);
   IkOptions ik = o.ik;
   ik.restarts = 0;
+  ik.null_space_rounds = 0;  // continuation: q_ref is the seed
   // Joint jerk by backward Euler amplifies IK rounding by 8/dt³: solve to 1e-10 (m, rad).
   ik.position_tolerance = ik.rotation_tolerance = 1e-10;
   const JointLimits& jl = o.joint_limits;
