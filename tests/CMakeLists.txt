@@ -162,11 +162,6 @@ if(ERGOHAND_BUILD_EXAMPLES)
     add_executable(test_panda_franka test_panda_franka.cpp)
     target_link_libraries(test_panda_franka PRIVATE ergohand_test_main ergohand_panda_franka
                                                     Franka::Franka)  # franka_cycle.hpp
-    # The end-to-end check runs ergohand_panda move --backend franka (cli_runner.hpp).
-    target_link_libraries(test_panda_franka PRIVATE nlohmann_json::nlohmann_json)
-    target_compile_definitions(test_panda_franka
-                               PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_panda>")
-    add_dependencies(test_panda_franka ergohand_panda)
     catch_discover_tests(test_panda_franka TEST_PREFIX "test_panda_franka:" PROPERTIES LABELS
                          panda)
   else()

@@ -354,7 +354,9 @@ TEST_CASE("move --backend franka without a robot: exit 1, the summary and the co
   CHECK(s["cycles"] == 0);
   CHECK(s["final_position_error_m"].is_null());
   REQUIRE(lines_of(run.err).size() == 1);
-  CHECK_THAT(run.err, StartsWith("error: franka: aborted: ") && Contains("127.0.0.1"));
+  CHECK_THAT(run.err, StartsWith("error: franka: aborted: ") &&
+                          Contains("connecting to the robot at 127.0.0.1 failed: network: "
+                                   "libfranka: Connection to FCI refused"));
   CHECK_THAT(run.err, !StartsWith("error: franka: aborted: franka: "));
 }
 #endif

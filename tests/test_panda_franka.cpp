@@ -2,15 +2,13 @@
 // The franka backend (examples/panda/franka, docs/panda.md §8), without a robot: every bad
 // option is refused with its field; a run against 127.0.0.1 (no robot there) ends cleanly in
 // well under 5 s with status aborted and a message naming the connection, and nothing moves;
-// the 1 kHz callback, driven with made-up libfranka states, keeps libfranka 0.9.2's rules;
-// `ergohand_panda move --backend franka --host 127.0.0.1` exits 1 naming the connection.
+// the 1 kHz callback, driven with made-up libfranka states, keeps libfranka 0.9.2's rules.
+// (`ergohand_panda move --backend franka --host 127.0.0.1` is checked in test_cli_panda.cpp.)
 #include "franka/franka_backend.hpp"
 #include "franka/franka_cycle.hpp"
-#include "helpers/cli_runner.hpp"  // ERGOHAND_CLI_PATH names ergohand_panda
 #include "helpers/franka_stand_in.hpp"
 
 #include <catch2/catch.hpp>
-#include <nlohmann/json.hpp>
 #include <pthread.h>
 #include <sched.h>
 
@@ -371,44 +369,6 @@ TEST_CASE("franka cycle: a source whose first pose is not the start breaks the s
   CHECK(first.O_T_EE == f.s.O_T_EE_c);  // the robot still gets its own pose
   CHECK(checker.has(Rule::StartPose));
   CHECK(checker.violation_count() >= 1);
-}
-
-TEST_CASE("ergohand_panda move --backend franka --host 127.0.0.1: exit 1, naming the connection") {
-  using nlohmann::json;
-  const auto pose = [](const Isometry3d& T) {
-    const Eigen::Quaterniond q(T.linear());
-    const Eigen::Vector3d p = T.translation();
-    return json{{"position", {p.x(), p.y(), p.z()}},
-                {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-  };
-  // A target 5 cm below the TCP at libfranka's start posture: reachable, so the request passes
-  // every check before the backend connects.
-  Isometry3d target = tcp_pose(libfranka_start_posture(), default_F_T_G());
-  target.translation().z() -= 0.05;
-  const json scene = {{"R_T_B", pose(Isometry3d::Identity())},
-                      {"H_T_obj", pose(Isometry3d::Identity())},
-                      {"obj_T_G", pose(Isometry3d::Identity())}};
-  const json request = {{"scene", scene}, {"target", pose(target)}};
-  const auto t0 = std::chrono::steady_clock::now();
-  const ergohand::test::Run r = ergohand::test::run_cli(
-      {"move", "--backend", "franka", "--host", "127.0.0.1"}, request.dump());
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  INFO("stdout: " << r.out << "\nstderr: " << r.err);
-  CHECK(r.exit_code == 1);
-  CHECK(elapsed < 5.0);
-  const std::vector<std::string> err = ergohand::test::lines_of(r.err);
-  REQUIRE(err.size() == 1);
-  CHECK_THAT(err[0], Catch::Matchers::StartsWith("error: franka: aborted: "));
-  CHECK_THAT(err[0], Catch::Matchers::Contains(
-                         "connecting to the robot at 127.0.0.1 failed: network: libfranka: "
-                         "Connection to FCI refused"));
-  // The summary line is still written: aborted, nothing ran.
-  const std::vector<std::string> out = ergohand::test::lines_of(r.out);
-  REQUIRE(out.size() == 1);
-  const json summary = json::parse(out[0]);
-  CHECK(summary.at("status") == "aborted");
-  CHECK(summary.at("cycles") == 0);
 }
 
 namespace {
