@@ -25,14 +25,6 @@ namespace {
 
 constexpr int kPostures = 64;  // cycled, so that branch prediction does not see one posture
 
-Joints random_posture(std::mt19937_64& rng, double margin) {
-  const JointLimits l = JointLimits::panda();
-  Joints q;
-  for (int i = 0; i < 7; ++i)
-    q(i) = std::uniform_real_distribution<double>(l.q_min(i) + margin, l.q_max(i) - margin)(rng);
-  return q;
-}
-
 const std::array<Joints, kPostures>& postures() {
   static const auto qs = [] {
     std::array<Joints, kPostures> out;

@@ -12,6 +12,7 @@
 #include <ergohand/impairment.hpp>
 #include <ergohand/optimizer.hpp>
 #include <ergohand/problem.hpp>
+#include "helpers/counting_new.hpp"  // the counting operator new of this executable
 #include "helpers/random_problems.hpp"
 
 #include <catch2/catch.hpp>
@@ -20,29 +21,6 @@
 #include <cstdlib>
 #include <new>
 #include <random>
-
-// Every replaceable allocation function, so that nothing mixes with the runtime's own (the
-// sanitizers check that new and delete match).
-namespace no_alloc {
-inline void* counted(std::size_t n) {
-  ++new_calls;
-  return std::malloc(n == 0 ? 1 : n);
-}
-inline void* counted_or_throw(std::size_t n) {
-  if (void* p = counted(n)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace no_alloc
-void* operator new(std::size_t n) { return no_alloc::counted_or_throw(n); }
-void* operator new[](std::size_t n) { return no_alloc::counted_or_throw(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace ergohand;
 

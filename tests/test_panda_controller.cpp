@@ -4,12 +4,14 @@
 // Cartesian force, the acceleration feed-forward produces the desired acceleration, torque
 // saturation, the gains' validation, and one step (with the command checker and the move's
 // next()) allocates nothing. EIGEN_RUNTIME_NO_MALLOC is defined here, before any Eigen header
-// (this executable shares no precompiled header); the global operator new is replaced below.
+// (this executable shares no precompiled header); helpers/counting_new.hpp replaces the global
+// operator new.
 #define EIGEN_RUNTIME_NO_MALLOC
 #include "helpers/no_alloc.hpp"
 // helpers/no_alloc.hpp must come first: it redirects eigen_assert.
 #include "command_check.hpp"
 #include "controller.hpp"
+#include "helpers/counting_new.hpp"  // the counting operator new of this executable
 #include "helpers/errors.hpp"
 #include "kinematics.hpp"
 #include "motion.hpp"
@@ -19,28 +21,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
-
-namespace no_alloc {
-inline void* counted(std::size_t n) {
-  ++new_calls;
-  return std::malloc(n == 0 ? 1 : n);
-}
-inline void* counted_or_throw(std::size_t n) {
-  if (void* p = counted(n)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace no_alloc
-
-void* operator new(std::size_t n) { return no_alloc::counted_or_throw(n); }
-void* operator new[](std::size_t n) { return no_alloc::counted_or_throw(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace ergohand;
 using namespace ergohand::panda;

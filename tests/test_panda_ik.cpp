@@ -21,14 +21,6 @@ constexpr int kSanitizedDivisor = 4;  // Debug + sanitizers: IK is ~100× slower
 constexpr int kSanitizedDivisor = 1;
 #endif
 
-Joints random_posture(std::mt19937_64& rng, double margin) {
-  const JointLimits l = JointLimits::panda();
-  Joints q;
-  for (int i = 0; i < 7; ++i)
-    q(i) = std::uniform_real_distribution<double>(l.q_min(i) + margin, l.q_max(i) - margin)(rng);
-  return q;
-}
-
 /// Pose error of q against the target, recomputed by FK (not the solver's own numbers).
 std::pair<double, double> fk_error(const Joints& q, const Isometry3d& target,
                                    const Isometry3d& F_T_G) {

@@ -6,6 +6,7 @@
 // helpers/no_alloc.hpp must come first: it redirects eigen_assert.
 #include <ergohand/dh_chain.hpp>
 #include "helpers/approx.hpp"
+#include "helpers/counting_new.hpp"  // the counting operator new of this executable
 #include "helpers/errors.hpp"
 #include "helpers/finite_difference.hpp"
 #include "kinematics.hpp"
@@ -15,27 +16,6 @@
 #include <cstdlib>
 #include <new>
 #include <random>
-
-namespace no_alloc {
-inline void* counted(std::size_t n) {
-  ++new_calls;
-  return std::malloc(n == 0 ? 1 : n);
-}
-inline void* counted_or_throw(std::size_t n) {
-  if (void* p = counted(n)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace no_alloc
-void* operator new(std::size_t n) { return no_alloc::counted_or_throw(n); }
-void* operator new[](std::size_t n) { return no_alloc::counted_or_throw(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace ergohand;
 using namespace ergohand::panda;
@@ -57,14 +37,6 @@ Eigen::Matrix4d literal_flange(const Joints& q) {
     M = M * X * Z;
   }
   return M;
-}
-
-Joints random_posture(std::mt19937& rng, double margin = 0.0) {
-  const JointLimits l = JointLimits::panda();
-  Joints q;
-  for (int i = 0; i < 7; ++i)
-    q(i) = std::uniform_real_distribution<double>(l.q_min(i) + margin, l.q_max(i) - margin)(rng);
-  return q;
 }
 
 Isometry3d some_F_T_G() {

@@ -2,8 +2,8 @@
 // The sim backend (examples/panda/sim; docs/panda.md §7): the MJCF's kinematics against the
 // DH table, gravity compensation, the gripper and its load, bad model options, one control
 // cycle without allocation, and the sim taking the paper's six handover targets.
-// EIGEN_RUNTIME_NO_MALLOC is defined before any Eigen header; the global operator new is
-// replaced below (as in test_panda_controller.cpp).
+// EIGEN_RUNTIME_NO_MALLOC is defined before any Eigen header; helpers/counting_new.hpp
+// replaces the global operator new.
 #define EIGEN_RUNTIME_NO_MALLOC
 #include "helpers/no_alloc.hpp"
 // helpers/no_alloc.hpp must come first: it redirects eigen_assert.
@@ -11,6 +11,7 @@
 #include <ergohand/optimizer.hpp>
 #include <ergohand/trajectory.hpp>
 #include "controller.hpp"
+#include "helpers/counting_new.hpp"  // the counting operator new of this executable
 #include "kinematics.hpp"
 #include "motion.hpp"
 #include "paper_scenario.hpp"
@@ -27,38 +28,10 @@
 #include <string>
 #include <vector>
 
-namespace no_alloc {
-inline void* counted(std::size_t n) {
-  ++new_calls;
-  return std::malloc(n == 0 ? 1 : n);
-}
-inline void* counted_or_throw(std::size_t n) {
-  if (void* p = counted(n)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace no_alloc
-void* operator new(std::size_t n) { return no_alloc::counted_or_throw(n); }
-void* operator new[](std::size_t n) { return no_alloc::counted_or_throw(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return no_alloc::counted(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-
 using namespace ergohand;
 using namespace ergohand::panda;
 
 namespace {
-
-Joints random_posture(std::mt19937& rng, const JointLimits& l) {
-  Joints q;
-  for (int i = 0; i < 7; ++i)
-    q(i) = std::uniform_real_distribution<double>(l.q_min(i), l.q_max(i))(rng);
-  return q;
-}
 
 Isometry3d tilted_F_T_G() {
   Isometry3d T = Isometry3d::Identity();
@@ -87,7 +60,7 @@ TEST_CASE("sim: the MJCF's forward kinematics equals the DH table's at random po
   const JointLimits l = JointLimits::panda();
   double worst_p = 0.0, worst_r = 0.0;
   for (int k = 0; k < 200; ++k) {
-    const Joints q = random_posture(rng, l);
+    const Joints q = random_posture(rng, 0.0, l);
     s.reset(q);
     worst_p = std::max({worst_p, position_error(s.flange_pose(), flange_pose(q)),
                         position_error(s.tcp_pose(), tcp_pose(q, o.F_T_G))});

@@ -77,6 +77,21 @@ inline void guard_standard_streams() {
   }
 }
 
+/// Writes the one `error: <field>: <reason>` line to stderr and returns `code` (main()'s last
+/// resort: a failure to write it cannot be reported anywhere else).
+inline int report_error(const std::string& field, const std::string& reason, int code) {
+  const std::string line = error_line(field, reason);
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(2, line.data() + done, line.size() - done);
+    if (n > 0)
+      done += static_cast<std::size_t>(n);
+    else if (n < 0 && errno != EINTR)
+      break;
+  }
+  return code;
+}
+
 /// Where requests come from: stdin, or the --input file, opened at construction.
 class Input {
  public:

@@ -75,20 +75,6 @@ int run(int argc, char** argv) {
   throw Failure("command", "missing (see ergohand --help)");
 }
 
-/// Writes the error line; a failure to do so cannot be reported anywhere else.
-int report(const std::string& field, const std::string& reason, int code) {
-  const std::string line = error_line(field, reason);
-  std::size_t done = 0;
-  while (done < line.size()) {
-    const ssize_t n = ::write(2, line.data() + done, line.size() - done);
-    if (n > 0)
-      done += static_cast<std::size_t>(n);
-    else if (n < 0 && errno != EINTR)
-      break;
-  }
-  return code;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -97,15 +83,15 @@ int main(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const Failure& e) {
-    return report(e.field(), e.reason(), e.exit_code());
+    return report_error(e.field(), e.reason(), e.exit_code());
   } catch (const ergohand::Error& e) {
     const Failure f = as_failure(e);
-    return report(f.field(), f.reason(), kExitInvalid);
+    return report_error(f.field(), f.reason(), kExitInvalid);
   } catch (const std::bad_alloc&) {
-    return report("internal", "out of memory", kExitInternal);
+    return report_error("internal", "out of memory", kExitInternal);
   } catch (const std::exception& e) {
-    return report("internal", e.what(), kExitInternal);
+    return report_error("internal", e.what(), kExitInternal);
   } catch (...) {
-    return report("internal", "unknown failure", kExitInternal);
+    return report_error("internal", "unknown failure", kExitInternal);
   }
 }

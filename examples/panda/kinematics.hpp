@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cmath>
+#include <random>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -219,6 +220,17 @@ inline void tcp_pose_and_jacobian(const Joints& q, const Isometry3d& F_T_G, Isom
 /// negative outside the limits. Real-time: yes.
 [[nodiscard]] inline Joints joint_margins(const Joints& q, const JointLimits& l) noexcept {
   return (q - l.q_min).cwiseMin(l.q_max - q);
+}
+
+/// A posture drawn uniformly per joint from [q_min + margin, q_max − margin] (joint 1 first),
+/// with a standard uniform random bit generator: random reachable TCP poses are its FK.
+template <typename Rng>
+[[nodiscard]] Joints random_posture(Rng& rng, double margin = 0.0,
+                                    const JointLimits& l = JointLimits::panda()) {
+  Joints q;
+  for (int i = 0; i < 7; ++i)
+    q(i) = std::uniform_real_distribution<double>(l.q_min(i) + margin, l.q_max(i) - margin)(rng);
+  return q;
 }
 
 /// Throws Error(field, "joint i = … rad is outside [q_min + margin, q_max − margin]") when a

@@ -10,7 +10,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <cerrno>
 #include <exception>
 #include <new>
 #include <string>
@@ -142,19 +141,6 @@ int run(int argc, char** argv) {
   throw Failure("command", "missing (target or move; see ergohand_panda --help)");
 }
 
-int report(const std::string& field, const std::string& reason, int code) {
-  const std::string line = ergohand::cli::error_line(field, reason);
-  std::size_t done = 0;
-  while (done < line.size()) {
-    const ssize_t n = ::write(2, line.data() + done, line.size() - done);
-    if (n > 0)
-      done += static_cast<std::size_t>(n);
-    else if (n < 0 && errno != EINTR)
-      break;
-  }
-  return code;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -162,14 +148,14 @@ int main(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const Failure& e) {
-    return report(e.field(), e.reason(), e.exit_code());
+    return ergohand::cli::report_error(e.field(), e.reason(), e.exit_code());
   } catch (const ergohand::Error& e) {
-    return report(e.field(), e.reason(), kExitInvalid);
+    return ergohand::cli::report_error(e.field(), e.reason(), kExitInvalid);
   } catch (const std::bad_alloc&) {
-    return report("internal", "out of memory", kExitInternal);
+    return ergohand::cli::report_error("internal", "out of memory", kExitInternal);
   } catch (const std::exception& e) {
-    return report("internal", e.what(), kExitInternal);
+    return ergohand::cli::report_error("internal", e.what(), kExitInternal);
   } catch (...) {
-    return report("internal", "unknown failure", kExitInternal);
+    return ergohand::cli::report_error("internal", "unknown failure", kExitInternal);
   }
 }

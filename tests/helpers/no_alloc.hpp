@@ -6,8 +6,8 @@
 /// also fires in Release builds, where NDEBUG disables the default assert. Every translation
 /// unit of the executable must see the same `eigen_assert`.
 ///  * Eigen: a failed malloc check counts one violation;
-///  * C++ heap: the replaced global operator new (defined once, in test_no_alloc.cpp) counts
-///    every call.
+///  * C++ heap: the replaced global operator new (helpers/counting_new.hpp, included in one
+///    translation unit of each executable) counts every call.
 /// NLopt's own C mallocs (one SLSQP work array per run) are outside ergohand's code and are
 /// not counted; see docs/optimisation.md.
 #pragma once
