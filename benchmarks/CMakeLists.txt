@@ -74,7 +74,7 @@ if(TARGET ergohand_panda AND TARGET ergohand_xsens)
   find_package(nlohmann_json 3 REQUIRED CONFIG)
   add_executable(bench_online_session bench_online_session.cpp)
   target_link_libraries(bench_online_session PRIVATE ergohand_bench_common ergohand_xsens
-                                                     nlohmann_json::nlohmann_json)
+                                                     ergohand_panda_core nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_online_session
                              PRIVATE ERGOHAND_PANDA_PATH="$<TARGET_FILE:ergohand_panda>")
   add_dependencies(bench_online_session ergohand_panda)

@@ -9,12 +9,17 @@
 // the overruns (control cycles that started after their millisecond).
 //
 // Not a Google Benchmark: one wall-clock session of a child process, not a repeated function.
-// Prints one JSON line: the session's summary plus "pass" (p99 <= 1000 us and 0 overruns).
+// The peer, run after the session for as long: an empty loop paced by the same CyclePacer as the
+// sim and dry backends. Its late cycles are the machine's floor: no 1 kHz user-space loop on it
+// can have fewer overruns ("machine": cycles late by more than 0.1, 0.5 and 1 ms, the worst).
+// Prints one JSON line: the session's summary, the peer's, and "pass" (p99 <= 1000 us and 0
+// overruns).
 // Exit 0 when the session ran (whatever "pass" says), 1 when it could not be run.
 //
 //   bench_online_session [--duration S] [--rate HZ] [--backend sim|dry] [--log FILE]
 #include <ergohand/anthropometry.hpp>
 #include <ergohand/types.hpp>
+#include "backend.hpp"
 #include "helpers/synthetic_user.hpp"
 
 #include <fcntl.h>
@@ -23,6 +28,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -52,6 +58,35 @@ bool udp_port_bound(std::uint16_t port) {
   for (std::string line; std::getline(in, line);)
     if (line.find(needle) != std::string::npos && line.find(needle) < 24) return true;
   return false;
+}
+
+/// Runs an empty 1 kHz loop paced by panda::CyclePacer for `seconds` and counts how late its
+/// cycles started: what the machine itself costs every real-time loop on it.
+json pacing_floor(double seconds) {
+  using Clock = std::chrono::steady_clock;
+  panda::CyclePacer pacer;
+  const long cycles = std::lround(seconds / panda::kControlPeriod);
+  long late_100us = 0, late_500us = 0, late_1ms = 0, overruns = 0;
+  double worst_us = 0;
+  const Clock::time_point start = Clock::now();
+  for (long k = 0; k < cycles; ++k) {
+    if (pacer.wait(k)) ++overruns;
+    const double late_us =
+        std::chrono::duration<double, std::micro>(
+            Clock::now() - start -
+            std::chrono::duration<double>(static_cast<double>(k) * panda::kControlPeriod))
+            .count();
+    late_100us += late_us > 100.0;
+    late_500us += late_us > 500.0;
+    late_1ms += late_us > 1000.0;
+    worst_us = std::max(worst_us, late_us);
+  }
+  return {{"cycles", cycles},
+          {"overruns", overruns},
+          {"late_over_100us", late_100us},
+          {"late_over_500us", late_500us},
+          {"late_over_1ms", late_1ms},
+          {"worst_late_us", worst_us}};
 }
 
 std::string temp_path(const char* what) {
@@ -187,6 +222,7 @@ int main(int argc, char** argv) {
   summary["rate_hz"] = rate_hz;
   summary["backend"] = backend;
   summary["samples_sent"] = streamer.counts().samples;
+  summary["machine"] = pacing_floor(duration_s);
   std::cout << summary.dump() << '\n';
   std::remove(input.c_str());
   std::remove(out.c_str());

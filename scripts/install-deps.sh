@@ -15,6 +15,7 @@ packages=(
   libmujoco-dev libqhull-dev            # Panda sim backend (MuJoCo 2.2.2; its CMake target needs qhull's headers)
   libpoco-dev                           # libfranka 0.9.2's dependency (scripts/install-libfranka.sh)
   clang libclang-rt-14-dev              # the sanitizer suite's compiler; libFuzzer (scripts/fuzz.sh)
+  lld                                   # the test suites' linker (scripts/test.sh): about 3x faster than ld.bfd
   clang-format-14 clang-tidy-14         # style checks (scripts/check-style.sh)
 )
 if [[ -n "${ERGOHAND_EXTRA_PACKAGES:-}" ]]; then

@@ -7,13 +7,17 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/install-deps.sh"
 jobs="$(nproc)"
+# Both suites link with LLVM's lld: the ~130 programs link about three times faster than with
+# GNU ld (docs/performance.md, "CI build time").
+lld=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld -DCMAKE_SHARED_LINKER_FLAGS=-fuse-ld=lld
+  -DCMAKE_MODULE_LINKER_FLAGS=-fuse-ld=lld)
 
 run_suite() {
   local name="$1"
   shift
   local build="$root/build/$name"
   echo "=== ergohand test suite: $name ==="
-  cmake -S "$root" -B "$build" -G Ninja -DERGOHAND_WERROR=ON "$@"
+  cmake -S "$root" -B "$build" -G Ninja -DERGOHAND_WERROR=ON "${lld[@]}" "$@"
   cmake --build "$build" -j "$jobs"
   local log="$build/ctest.log"
   (cd "$build" && ctest --output-on-failure -j "$jobs") 2>&1 | tee "$log"

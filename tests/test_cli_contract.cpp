@@ -133,14 +133,16 @@ TEST_CASE("contract: every command rejects bad input with its exit code and fiel
     int exit_code;
     std::string field;
   };
-  const std::string long_value(1 << 20, 'x');
-  const std::string oversized = std::string((16u << 20) + 16, ' ') + fk_request().dump();
-  const std::string dup_top = R"({"subject": {"stature_m": 1.8}, "q_deg": [0,0,0,0,0,0,0,0],
+  // Static: GENERATE runs the body once per case, and building the 16 MiB request alone takes
+  // most of a second under the sanitizers.
+  static const std::string long_value(1 << 20, 'x');
+  static const std::string oversized = std::string((16u << 20) + 16, ' ') + fk_request().dump();
+  static const std::string dup_top = R"({"subject": {"stature_m": 1.8}, "q_deg": [0,0,0,0,0,0,0,0],
                                   "q_deg": [0,0,0,0,0,0,0,0]})";
-  const std::string dup_nested =
+  static const std::string dup_nested =
       R"({"subject": {"stature_m": 1.8, "stature_m": 1.7}, "q_deg": [0,0,0,0,0,0,0,0]})";
-  TempFile rec(std::string(kCsvHeader) + "0,0,0,0,0,90,0,0,0\n0.01,0,0,0,0,x,0,0,0\n");
-  const std::vector<Case> cases = {
+  static const TempFile rec(std::string(kCsvHeader) + "0,0,0,0,0,90,0,0,0\n0.01,0,0,0,0,x,0,0,0\n");
+  static const std::vector<Case> cases = {
       // Command line, every command.
       {"no command", {}, "", 2, "command"},
       {"unknown command", {"inverse"}, "", 2, "command"},

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -398,7 +399,8 @@ SessionRun run_session(const SessionSetup& setup) {
 }
 
 /// What every run must show: the summary's members, nothing dropped from the log, one
-/// posture line per counted sample, each one a sample the user sent, decoded to its q.
+/// posture line per counted sample after the model, each one a sample the user sent, decoded
+/// to its q.
 void check_common(const SessionRun& r) {
   INFO("summary: " << r.summary.dump() << "\nstderr: " << r.run.err);
   for (const char* k :
@@ -407,7 +409,12 @@ void check_common(const SessionRun& r) {
     CHECK(r.summary.contains(k));
   REQUIRE(r.end.is_object());
   CHECK(r.end.at("log_dropped") == 0);
-  CHECK(r.postures.size() == r.summary.at("samples").get<std::size_t>());
+  // Poses before the model (before the first T-pose; the carrying-angle calibration) have no
+  // posture line: their q is not yet the person's.
+  const json& stream = r.end.at("stream");
+  CHECK(r.postures.size() == r.summary.at("samples").get<std::size_t>() -
+                                 stream.at("before_model").get<std::size_t>() -
+                                 stream.at("calibration").get<std::size_t>());
   std::map<std::uint32_t, const SentSample*> sent;
   for (const SentSample& s : r.sent) sent[s.sample] = &s;
   double worst_deg = 0;
@@ -492,6 +499,56 @@ TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve
   CHECK(present >= 1);
   // The q* the user reached for is solve's.
   CHECK(rad_to_deg((r.reach_q - expected.q_star).cwiseAbs().maxCoeff()) < 0.5);
+}
+
+TEST_CASE("handover 1 without a subject: the model from type 13 and the carrying angle",
+          "[online][handover]") {
+  const double rate = GENERATE(60.0, 240.0);
+  INFO(rate << " Hz, dry");
+  SessionSetup setup;
+  setup.request.erase("subject");
+  setup.schedule.rate_hz = rate;
+  setup.schedule.duration_s = 20.0;
+  // The synthetic user is subject(): solve's target for that person is the one to reach.
+  const OfflineTarget expected = offline_target(handover_request(), standing_q());
+  REQUIRE(expected.status == "optimal");
+  const SessionRun r = run_session(setup);
+  check_common(r);
+  INFO("summary: " << r.summary.dump() << "\nstderr: " << r.run.err);
+  CHECK(r.run.exit_code == 0);
+  CHECK(r.summary.at("status") == "handed_over");
+  // The model event: from the stream, the segment lengths of the T-pose and the carrying angle
+  // measured from the first calibration_samples poses (float32 on the wire).
+  const std::vector<json> models = r.named("model");
+  REQUIRE(models.size() == 1);
+  CHECK(models[0].at("detail") == "stream");
+  CHECK(std::abs(models[0].at("carrying_angle_deg").get<double>() - 10.0) < 1e-3);
+  const Anthropometryd a = subject();
+  double upper = 0, fore = 0, shoulder = 0;
+  const std::string message = models[0].at("message").get<std::string>();
+  REQUIRE(std::sscanf(message.c_str(), "upper arm %lf m, forearm %lf m, shoulder from L5/S1 %lf m",
+                      &upper, &fore, &shoulder) == 3);
+  CHECK(std::abs(upper - a.elbow_from_shoulder.norm()) < 1e-4);  // printed to 0.1 mm
+  CHECK(std::abs(fore - a.wrist_from_elbow.norm()) < 1e-4);
+  CHECK(std::abs(shoulder - a.shoulder_from_l5.norm()) < 1e-4);
+  // The first calibration_samples poses (30) measure the carrying angle; every later one is
+  // solved.
+  CHECK(r.end.at("stream").at("calibration") == 30);
+  CHECK(r.end.at("stream").at("skipped") == 0);
+  // The person from the stream is subject(): the target is solve's for it, to 1 mm, and in
+  // `present` the robot is there.
+  int present = 0;
+  for (const json& smp : r.samples) {
+    const bool still =
+        rad_to_deg((q_of_deg(smp.at("q_m_deg")) - standing_q()).cwiseAbs().maxCoeff()) < 1e-3;
+    if (!still || smp.at("target").is_null()) continue;
+    CHECK((position_of(smp.at("target")) - expected.R_p_G).norm() <= 1e-3);
+    if (smp.at("state") == "present") {
+      ++present;
+      CHECK((position_of(smp.at("robot")) - expected.R_p_G).norm() <= 1e-3);
+    }
+  }
+  CHECK(present >= 1);
 }
 
 TEST_CASE("handover 2: the target follows a user who shifts trunk and shoulder, continuously",

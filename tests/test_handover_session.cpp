@@ -28,8 +28,10 @@ namespace {
 
 #ifdef ERGOHAND_SANITIZED
 constexpr int kHandOffRounds = 20000;
+constexpr double kTripSpacingS = 0.87;  // a replan costs ~5 ms at -O0 under ASan
 #else
 constexpr int kHandOffRounds = 200000;
+constexpr double kTripSpacingS = 0.13;
 #endif
 
 /// Runs `loop` until `done` holds or `max_s` of session time passed, publishing a valid update
@@ -480,7 +482,7 @@ TEST_CASE("watchdog: stops while following a moving target stay within the bound
   // directions at the trip: the stop must still stay within stopping_bound().
   SessionParameters p;
   double worst_travel = 0, worst_turn = 0;  // over the one-axis stop
-  for (double trip_at = 0.9; trip_at < 3.5; trip_at += 0.13) {
+  for (double trip_at = 0.9; trip_at < 3.5; trip_at += kTripSpacingS) {
     HandoverSession session(p, Isometry3d::Identity());
     test::SessionLoop loop(session);
     Stream stream{loop, session};

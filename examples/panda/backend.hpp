@@ -225,9 +225,14 @@ class Backend {
 /// Wall-clock pacing of a 1 kHz loop that is not driven by a robot (dry, sim with a live
 /// source): cycle k starts k·kControlPeriod after the first call. A cycle that ends after the
 /// next one should have started is an overrun; the loop then catches up without sleeping, so
-/// the cycle times stay k ms. Real-time: yes (sleep_until on the steady clock, no allocation).
+/// the cycle times stay k ms. It sleeps until kSpin before the cycle's start and spins the rest,
+/// so that cycles start within microseconds of their millisecond: a plain sleep wakes tens of
+/// microseconds late, by a varying amount (docs/online.md §5). Real-time: yes (the steady clock,
+/// no allocation); the spin costs up to kSpin of CPU per cycle.
 class CyclePacer {
  public:
+  static constexpr std::chrono::microseconds kSpin{200};
+
   /// Waits for cycle k's start (the first call, k = 0, starts the clock).
   /// @return true when cycle k − 1 ended after cycle k's start (an overrun)
   bool wait(long k) noexcept {
@@ -242,7 +247,9 @@ class CyclePacer {
         start_ + std::chrono::duration_cast<Clock::duration>(
                      std::chrono::duration<double>(static_cast<double>(k) * kControlPeriod));
     if (now > due) return true;
-    std::this_thread::sleep_until(due);
+    if (due - now > kSpin) std::this_thread::sleep_until(due - kSpin);
+    while (Clock::now() < due) {
+    }
     return false;
   }
 

@@ -6,7 +6,6 @@
 #include "handover.hpp"
 
 #include <ergohand/online/handover_session.hpp>
-#include <ergohand/online/latest_value.hpp>
 #include <ergohand/online/target_solver.hpp>
 #include "../online/handover_request.hpp"
 #include "../online/session_source.hpp"
@@ -18,12 +17,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <limits>
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <string>
 #include <thread>
 
@@ -95,18 +91,12 @@ class Reach {
   IkOptions ik_;
 };
 
-/// The state shared by the receiver and solver threads (neither is real-time: a mutex and a
-/// condition variable wake the solver; the samples themselves go through LatestValue).
+/// What the receiver thread leaves for the main thread, read after it joined (and `stop`).
 struct Shared {
-  LatestValue<PostureSample> inbox;
-  std::mutex mutex;
-  std::condition_variable wake;
-  bool pending{false};                  ///< a sample was published since the solver looked
-  std::optional<Anthropometryd> model;  ///< set once by the receiver thread
   std::atomic<bool> stop{false};
-  std::uint64_t delivered{0};  ///< receiver thread: samples handed to the solver
-  SolverCounters solver;       ///< solver thread, read after join
-  std::string solver_error;    ///< solver thread, read after join
+  std::uint64_t delivered{0};  ///< complete posture samples the receiver decoded
+  SolverCounters solver;       ///< of the receiver's TargetSolver
+  std::string solver_error;    ///< why the TargetSolver could not be built
 };
 
 EventRecord event(double t, const char* name, const char* detail = nullptr) {
@@ -117,55 +107,18 @@ EventRecord event(double t, const char* name, const char* detail = nullptr) {
   return e;
 }
 
-void solver_thread(Shared& sh, const HandoverRequest& r, HandoverSession& session,
-                   const SessionClock& clock, SessionLog* log) {
-  std::unique_lock<std::mutex> lock(sh.mutex);
-  sh.wake.wait(lock, [&] { return sh.stop.load() || sh.model.has_value(); });
-  if (sh.stop.load()) return;
-  HandoverProblemd problem = r.problem;
-  problem.arm = make_arm_model(*sh.model, r.side, r.joint_map);
-  lock.unlock();
-  std::unique_ptr<TargetSolver> solver;
-  try {
-    solver = std::make_unique<TargetSolver>(problem, r.scene.handover, r.session, r.solver,
-                                            Reach(r.scene.F_T_G, r.q_ref));
-  } catch (const std::exception& e) {
-    sh.solver_error = e.what();
-    if (log) {
-      EventRecord ev = event(clock.now(), "solver_failed");
-      online::set_text(ev, e.what());
-      log->push_solver(ev);
-    }
-    session.request_abort();
-    return;
-  }
-  PostureSample s;
-  while (!sh.stop.load()) {
-    lock.lock();
-    sh.wake.wait_for(lock, std::chrono::milliseconds(20),
-                     [&] { return sh.stop.load() || sh.pending; });
-    sh.pending = false;
-    lock.unlock();
-    if (sh.stop.load()) break;
-    if (!sh.inbox.take(s)) continue;
-    const TargetUpdate u = solver->update(s);
-    session.publish(u);
-    if (log && !u.valid()) {
-      EventRecord ev = event(u.arrival_s, u.plausible() ? "target_refused" : "sample_refused",
-                             u.plausible() ? to_string(u.verdict) : to_string(u.sample));
-      online::set_text(ev, solver->last_reason().c_str());
-      log->push_solver(ev);
-    }
-  }
-  sh.solver = solver->counters();
-}
-
+/// The receiver thread: decodes the stream, builds the TargetSolver once the model is known
+/// (the request's subject, or the stream's) and re-solves every sample as it arrives, then
+/// publishes the target to the control thread (lock-free; docs/online.md §4). A warm solve
+/// takes a few microseconds, so solving here rather than waking a solver thread keeps a thread
+/// wake-up out of the latency. Poses before the model (docs/cli.md, `handover`) are not solved.
 void receiver_thread(Shared& sh, online::StreamReceiver& rx, const HandoverRequest& r,
-                     const SessionClock& clock, SessionLog* log) {
+                     HandoverSession& session, const SessionClock& clock, SessionLog* log) {
+  std::unique_ptr<TargetSolver> solver;
   rx.run(
       clock, sh.stop,
       [&](const online::StreamSample& s) {
-        sh.inbox.publish(PostureSample{s.arrival_s, s.q});
+        ++sh.delivered;
         if (log) {
           online::PostureRecord p;
           p.t_s = s.arrival_s;
@@ -174,19 +127,17 @@ void receiver_thread(Shared& sh, online::StreamReceiver& rx, const HandoverReque
           for (int i = 0; i < kNumJoints; ++i) p.q[static_cast<std::size_t>(i)] = s.q(i);
           log->push_posture(p);
         }
-        ++sh.delivered;
-        {
-          const std::lock_guard<std::mutex> g(sh.mutex);
-          sh.pending = true;
+        if (!solver) return;
+        const TargetUpdate u = solver->update(PostureSample{s.arrival_s, s.q});
+        session.publish(u);
+        if (log && !u.valid()) {
+          EventRecord ev = event(u.arrival_s, u.plausible() ? "target_refused" : "sample_refused",
+                                 u.plausible() ? to_string(u.verdict) : to_string(u.sample));
+          online::set_text(ev, solver->last_reason().c_str());
+          log->push_solver(ev);
         }
-        sh.wake.notify_one();
       },
       [&](const Anthropometryd& a) {
-        {
-          const std::lock_guard<std::mutex> g(sh.mutex);
-          sh.model = a;
-        }
-        sh.wake.notify_one();
         if (log) {
           EventRecord ev = event(clock.now(), "model", r.subject ? "subject" : "stream");
           ev.has_value = true;
@@ -198,6 +149,21 @@ void receiver_thread(Shared& sh, online::StreamReceiver& rx, const HandoverReque
                         a.shoulder_from_l5.norm());
           log->push_receiver(ev);
         }
+        if (solver || !sh.solver_error.empty()) return;  // one model per session
+        HandoverProblemd problem = r.problem;
+        problem.arm = make_arm_model(a, r.side, r.joint_map);
+        try {
+          solver = std::make_unique<TargetSolver>(problem, r.scene.handover, r.session, r.solver,
+                                                  Reach(r.scene.F_T_G, r.q_ref));
+        } catch (const std::exception& e) {
+          sh.solver_error = e.what();
+          if (log) {
+            EventRecord ev = event(clock.now(), "solver_failed");
+            online::set_text(ev, e.what());
+            log->push_solver(ev);
+          }
+          session.request_abort();
+        }
       },
       [&](const std::string& why) {
         if (!log) return;
@@ -205,6 +171,7 @@ void receiver_thread(Shared& sh, online::StreamReceiver& rx, const HandoverReque
         online::set_text(ev, why.c_str());
         log->push_receiver(ev);
       });
+  if (solver) sh.solver = solver->counters();
 }
 
 /// The backend of the command line, paced by the wall clock (the stream is live).
@@ -285,16 +252,13 @@ int run_handover_command(const HandoverCommandLine& cl) {
   std::atomic<bool> log_stop{false};
   std::thread writer;
   if (log) writer = std::thread([&] { log->run(log_stop); });
-  std::thread receiver([&] { receiver_thread(shared, *rx, r, clock, log.get()); });
-  std::thread solver([&] { solver_thread(shared, r, session, clock, log.get()); });
+  std::thread receiver([&] { receiver_thread(shared, *rx, r, session, clock, log.get()); });
 
   online::SessionSource source(session, clock, o.timeout_s, &cli::detail::g_stop_signal, log.get());
   const RunSummary run = backend->run(source, nullptr);
 
   shared.stop.store(true);
-  shared.wake.notify_all();
   receiver.join();
-  solver.join();
 
   const online::SourceResult& res = source.result();
   const SessionCounters& c = session.counters();
