@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The hot paths allocate nothing, part 3 of test_no_alloc (see test_no_alloc.cpp and
 // helpers/no_alloc.hpp): filters, metrics and smoothness primitives, trajectory sampling and
-// B-spline evaluation.
+// B-spline evaluation, refused plans without a message.
 #include "helpers/no_alloc.hpp"
 // helpers/no_alloc.hpp must come first: it redirects eigen_assert.
 #include <ergohand/bspline.hpp>
@@ -111,4 +111,47 @@ TEST_CASE("trajectory plan and replan into a caller-owned trajectory do not allo
   CHECK(ok);
   CHECK(eigen == 0);
   CHECK(news == 0);
+}
+
+TEST_CASE("a refused plan or replan with PlanDiagnostics::StatusOnly does not allocate",
+          "[no_alloc]") {
+  CartesianStated start;
+  start.position << 0.3, 0.0, 0.5;
+  const CartesianPosed target{Eigen::Vector3d(0.5, 0.2, 0.3), Eigen::Quaterniond::Identity()};
+  CartesianLimitsd slow;  // the moving state below is beyond these
+  slow.velocity = 0.01;
+  static PoseTrajectoryd a, b;
+  REQUIRE(PoseTrajectoryd::plan(a, start, target).ok());
+  // Within the limits, but accelerating too hard to stop accelerating before 1 m/s:
+  // 0.9 m/s + (1 m/s²)² / (2 · 1 m/s³) = 1.4 m/s.
+  CartesianLimitsd unit;
+  unit.velocity = 1.0;
+  unit.acceleration = 1.0;
+  unit.jerk = 1.0;
+  CartesianStated fast = start;
+  fast.velocity << 0.9, 0, 0;
+  fast.acceleration << 1.0, 0, 0;
+  CartesianPosed far = target;
+  far.position.x() = 1e9;  // beyond the planner's bound
+  PlanResult beyond, unstoppable, invalid;
+  const auto [eigen, news] = no_alloc::allocations_during([&] {
+    beyond = a.replan(b, 0.5 * a.duration(), target, slow, PlanDiagnostics::StatusOnly);
+    unstoppable = PoseTrajectoryd::plan(b, fast, target, unit, PlanDiagnostics::StatusOnly);
+    invalid = PoseTrajectoryd::plan(b, start, far, CartesianLimitsd{}, PlanDiagnostics::StatusOnly);
+  });
+  CHECK(eigen == 0);
+  CHECK(news == 0);
+  CHECK(beyond.status == PlanStatus::StartBeyondLimits);
+  CHECK(unstoppable.status == PlanStatus::StartUnstoppable);
+  CHECK(unstoppable.error.field.empty());
+  CHECK(invalid.status == PlanStatus::InvalidInput);
+  CHECK(beyond.error.field.empty());
+  CHECK(beyond.error.reason.empty());
+  CHECK(invalid.error.field.empty());
+  // The same calls with the default diagnostics describe the failure.
+  const PlanResult described = a.replan(b, 0.5 * a.duration(), target, slow);
+  CHECK(described.status == PlanStatus::StartBeyondLimits);
+  CHECK(described.error.field == "start.velocity");
+  CHECK(PoseTrajectoryd::plan(b, start, far).error.field == "target.position");
+  CHECK(PoseTrajectoryd::plan(b, fast, target, unit).error.field == "start.acceleration");
 }

@@ -68,7 +68,13 @@ class PoseTrajectory {
   [[nodiscard]] static PlanResult plan(PoseTrajectory& out, const State& start, const Pose& target,
                                        const Limits& limits = Limits{},
                                        const std::vector<Pose>& via = {}) {
-    return plan_impl(out, start, target, limits, via, Hints{});
+    return plan_impl(out, start, target, limits, via, Hints{}, PlanDiagnostics::Message);
+  }
+  /// plan() without via poses; with PlanDiagnostics::StatusOnly a failure sets only the status,
+  /// so that no path allocates (tests/test_no_alloc_motion.cpp).
+  [[nodiscard]] static PlanResult plan(PoseTrajectory& out, const State& start, const Pose& target,
+                                       const Limits& limits, PlanDiagnostics diagnostics) {
+    return plan_impl(out, start, target, limits, std::vector<Pose>{}, Hints{}, diagnostics);
   }
 
   /// A new plan from this trajectory's state at time t (clamped to [0, duration()]; position,
@@ -82,12 +88,13 @@ class PoseTrajectory {
   /// must be within them: StartBeyondLimits (or StartUnstoppable) otherwise.
   [[nodiscard]] PlanResult replan(PoseTrajectory& out, Scalar t, const Pose& target,
                                   const Limits& limits, const std::vector<Pose>& via = {}) const {
-    if (!(t >= Scalar(0))) t = Scalar(0);
-    t = std::min(t, duration_);
-    const Piece& seg = segment_at(t);
-    const State s = state(t);
-    const Limits copy = limits;  // out may be *this, and limits its limits()
-    return plan_impl(out, s, target, copy, via, Impl::hints_at(seg, t - seg.t0));
+    return replan_impl(out, t, target, limits, via, PlanDiagnostics::Message);
+  }
+  /// replan() without via poses; with PlanDiagnostics::StatusOnly a failure sets only the
+  /// status, so that no path allocates (tests/test_no_alloc_motion.cpp).
+  [[nodiscard]] PlanResult replan(PoseTrajectory& out, Scalar t, const Pose& target,
+                                  const Limits& limits, PlanDiagnostics diagnostics) const {
+    return replan_impl(out, t, target, limits, std::vector<Pose>{}, diagnostics);
   }
 
   /// Setup-time convenience: plan() that returns the trajectory.
@@ -150,8 +157,22 @@ class PoseTrajectory {
   static void throw_unless(const PlanResult& r) {
     if (!r.ok()) throw Error(r.error.field, r.error.reason);
   }
-  static PlanResult failure(PlanStatus status, std::string field, std::string reason) {
-    return {status, {std::move(field), std::move(reason)}};
+  /// A failure with `status`; its description (a callable giving the Validation) only with
+  /// PlanDiagnostics::Message.
+  template <typename Describe>
+  static PlanResult failure(PlanStatus status, PlanDiagnostics d, Describe&& describe) {
+    if (d == PlanDiagnostics::StatusOnly) return {status, {}};
+    return {status, describe()};
+  }
+
+  PlanResult replan_impl(PoseTrajectory& out, Scalar t, const Pose& target, const Limits& limits,
+                         const std::vector<Pose>& via, PlanDiagnostics d) const {
+    if (!(t >= Scalar(0))) t = Scalar(0);
+    t = std::min(t, duration_);
+    const Piece& seg = segment_at(t);
+    const State s = state(t);
+    const Limits copy = limits;  // out may be *this, and limits its limits()
+    return plan_impl(out, s, target, copy, via, Impl::hints_at(seg, t - seg.t0), d);
   }
   /// Name of goal i of n: "target" for the last, else "via[i]"; "start" for i < 0. Built only
   /// for a message.
@@ -161,19 +182,20 @@ class PoseTrajectory {
   }
 
   static PlanResult plan_impl(PoseTrajectory& out, const State& start, const Pose& target,
-                              const Limits& limits, const std::vector<Pose>& via, Hints hints) {
+                              const Limits& limits, const std::vector<Pose>& via, Hints hints,
+                              PlanDiagnostics d) {
     validate(limits).throw_if_invalid();
     if (via.size() > static_cast<std::size_t>(kMaxViaPoses))
       throw Error("via", "at most " + std::to_string(kMaxViaPoses) + " via poses, got " +
                              std::to_string(via.size()));
     const int n = static_cast<int>(via.size()) + 1;
     State s = start;
-    if (PlanResult r = check_state(s, limits, n); !r) return r;
+    if (PlanResult r = check_state(s, limits, n, d); !r) return r;
     std::array<Pose, kMaxViaPoses + 1> goals;
     for (int i = 0; i < n; ++i) {
       Pose g = i == n - 1 ? target : via[static_cast<std::size_t>(i)];
-      if (PlanResult r = check_position(g.position, i, n); !r) return r;
-      if (PlanResult r = checked_unit(g.orientation, i, n); !r) return r;
+      if (PlanResult r = check_position(g.position, i, n, d); !r) return r;
+      if (PlanResult r = checked_unit(g.orientation, i, n, d); !r) return r;
       goals[static_cast<std::size_t>(i)] = g;
     }
     PoseTrajectory traj;
@@ -190,7 +212,7 @@ class PoseTrajectory {
       for (int piece = 0; piece < kPiecesPerGoal; ++piece) {
         Piece& seg = traj.segments_[static_cast<std::size_t>(k++)];
         Scalar ratio(0);
-        if (PlanResult r = Impl::plan_segment(s, goal, limits, seg, hints, ratio); !r) return r;
+        if (PlanResult r = Impl::plan_segment(s, goal, limits, seg, hints, ratio, d); !r) return r;
         if (i == 0 && piece == 0) traj.angular_ratio_ = ratio;
         seg.t0 = t0;
         // The last but one piece is cut only when it would not arrive, at its end, where the
@@ -224,9 +246,9 @@ class PoseTrajectory {
 
   /// Checks the start state (finite, positions within kMaxPosition, unit orientation, norms
   /// within the limits) and normalises its orientation.
-  static PlanResult check_state(State& s, const Limits& limits, int n) {
-    if (PlanResult r = check_position(s.position, -1, n); !r) return r;
-    if (PlanResult r = checked_unit(s.orientation, -1, n); !r) return r;
+  static PlanResult check_state(State& s, const Limits& limits, int n, PlanDiagnostics d) {
+    if (PlanResult r = check_position(s.position, -1, n, d); !r) return r;
+    if (PlanResult r = checked_unit(s.orientation, -1, n, d); !r) return r;
     const std::pair<const Vector3<Scalar>*, const char*> vectors[] = {
         {&s.velocity, "velocity"},
         {&s.acceleration, "acceleration"},
@@ -234,7 +256,9 @@ class PoseTrajectory {
         {&s.angular_acceleration, "angular_acceleration"}};
     for (const auto& [v, name] : vectors)
       if (!v->allFinite())
-        return failure(PlanStatus::InvalidInput, std::string("start.") + name, "must be finite");
+        return failure(PlanStatus::InvalidInput, d, [name = name] {
+          return Validation{std::string("start.") + name, "must be finite"};
+        });
     const std::pair<Scalar, const char*> bounds[] = {
         {limits.velocity, "velocity"},
         {limits.acceleration, "acceleration"},
@@ -243,38 +267,46 @@ class PoseTrajectory {
     for (int i = 0; i < 4; ++i) {
       const Scalar norm = vectors[i].first->norm(), limit = bounds[i].first;
       if (norm > limit * (Scalar(1) + Scalar(1e-7)))
-        return failure(PlanStatus::StartBeyondLimits, std::string("start.") + vectors[i].second,
-                       "norm " + std::to_string(norm) + " exceeds limits." + bounds[i].second +
-                           " " + std::to_string(limit));
+        return failure(PlanStatus::StartBeyondLimits, d, [&] {
+          return Validation{std::string("start.") + vectors[i].second,
+                            "norm " + std::to_string(norm) + " exceeds limits." + bounds[i].second +
+                                " " + std::to_string(limit)};
+        });
     }
     return {};
   }
 
   /// A position must be finite and within kMaxPosition of R's origin: beyond it the planner's
   /// squared distances and times lose the target (docs/trajectory.md §6).
-  static PlanResult check_position(const Vector3<Scalar>& p, int goal, int n) {
+  static PlanResult check_position(const Vector3<Scalar>& p, int goal, int n, PlanDiagnostics d) {
     if (!p.allFinite())
-      return failure(PlanStatus::InvalidInput, goal_name(goal, n) + ".position", "must be finite");
+      return failure(PlanStatus::InvalidInput, d, [&] {
+        return Validation{goal_name(goal, n) + ".position", "must be finite"};
+      });
     const Scalar norm = p.stableNorm();
-    if (!(norm <= Scalar(kMaxPosition))) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "norm %.6g m exceeds the planner's bound of %g m",
-                    static_cast<double>(norm), kMaxPosition);
-      return failure(PlanStatus::InvalidInput, goal_name(goal, n) + ".position", buf);
-    }
+    if (!(norm <= Scalar(kMaxPosition)))
+      return failure(PlanStatus::InvalidInput, d, [&] {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "norm %.6g m exceeds the planner's bound of %g m",
+                      static_cast<double>(norm), kMaxPosition);
+        return Validation{goal_name(goal, n) + ".position", buf};
+      });
     return {};
   }
 
   /// Requires q finite and unit within 1e-3; normalises it unless it is unit to rounding (then
   /// it is kept bit for bit: the first sample is the start).
-  static PlanResult checked_unit(Eigen::Quaternion<Scalar>& q, int goal, int n) {
+  static PlanResult checked_unit(Eigen::Quaternion<Scalar>& q, int goal, int n, PlanDiagnostics d) {
     if (!q.coeffs().allFinite())
-      return failure(PlanStatus::InvalidInput, goal_name(goal, n) + ".orientation",
-                     "must be finite");
+      return failure(PlanStatus::InvalidInput, d, [&] {
+        return Validation{goal_name(goal, n) + ".orientation", "must be finite"};
+      });
     const Scalar norm = q.norm();
     if (std::abs(norm - Scalar(1)) > Scalar(1e-3))
-      return failure(PlanStatus::InvalidInput, goal_name(goal, n) + ".orientation",
-                     "not a unit quaternion (norm " + std::to_string(norm) + ")");
+      return failure(PlanStatus::InvalidInput, d, [&] {
+        return Validation{goal_name(goal, n) + ".orientation",
+                          "not a unit quaternion (norm " + std::to_string(norm) + ")"};
+      });
     if (std::abs(norm - Scalar(1)) > Scalar(8) * std::numeric_limits<Scalar>::epsilon())
       q.normalize();
     return {};

@@ -118,8 +118,13 @@ enum class PlanStatus {
   return "unknown";
 }
 
+/// Whether a plan that fails describes why (PlanResult::error, which allocates) or only sets
+/// its status: StatusOnly is for 1 kHz loops, where no path may allocate.
+enum class PlanDiagnostics { Message, StatusOnly };
+
 /// What planning did: the status and, unless Ok, the offending input (`start.velocity`,
-/// `target.position`, `via[1].orientation`, ...) with the reason.
+/// `target.position`, `via[1].orientation`, ...) with the reason (empty with
+/// PlanDiagnostics::StatusOnly).
 struct PlanResult {
   PlanStatus status{PlanStatus::Ok};
   Validation error;  ///< empty when Ok

@@ -51,8 +51,7 @@ class HandoverSession {
   /// at rest at `in.R_T_G`. A `t_s` that is not finite or runs backwards is taken as the last
   /// cycle's. Replans start from the commanded state (what the robot follows), so the command
   /// is continuous in pose, twist and acceleration. Real-time: yes (noexcept, no allocation,
-  /// no lock, bounded work; a replan the planner refuses builds its message, which allocates:
-  /// a state sampled from the session's own trajectory is never refused, see docs/online.md §3).
+  /// also when the planner refuses a replan, no lock, bounded work).
   void step(const SessionInput& in, SessionOutput& out) noexcept;
 
   /// Counts a control cycle that missed its deadline (the caller measures). Any thread.
@@ -145,7 +144,7 @@ class HandoverSession {
 inline bool HandoverSession::replan_to(double t, const CartesianPosed& goal,
                                        std::uint32_t& events) noexcept {
   // The planner throws only for invalid limits or too many via poses, both excluded here.
-  if (traj_.replan(traj_, t - traj_t0_, goal).ok()) {
+  if (traj_.replan(traj_, t - traj_t0_, goal, traj_.limits(), PlanDiagnostics::StatusOnly).ok()) {
     traj_t0_ = t;
     ++counters_.replans;
     events |= kEventReplanned;
@@ -336,7 +335,8 @@ inline void HandoverSession::step(const SessionInput& in, SessionOutput& out) no
     home.position = in.R_T_G.translation();
     home.orientation = Eigen::Quaterniond(in.R_T_G.linear());
     const CartesianPosed goal{home.position, home.orientation};
-    if (!PoseTrajectoryd::plan(traj_, home, goal, params_.limits).ok()) {
+    if (!PoseTrajectoryd::plan(traj_, home, goal, params_.limits, PlanDiagnostics::StatusOnly)
+             .ok()) {
       state_ = SessionState::Aborted;
       hold_ = HoldReason::InvalidStart;
     }
