@@ -458,6 +458,23 @@ std::pair<double, double> robot_derivative_bounds(const std::vector<json>& sampl
   return {accel, speed};
 }
 
+/// While the user stands still (q_m = standing_q()), every logged target is `expected`, to
+/// 1 mm, and in `present` the robot is there, to 1 mm, at least once.
+void check_still_user_target(const SessionRun& r, const Vector3d& expected) {
+  int present = 0;
+  for (const json& s : r.samples) {
+    const bool still =
+        rad_to_deg((q_of_deg(s.at("q_m_deg")) - standing_q()).cwiseAbs().maxCoeff()) < 1e-3;
+    if (!still || s.at("target").is_null()) continue;
+    CHECK((position_of(s.at("target")) - expected).norm() <= 1e-3);
+    if (s.at("state") == "present") {
+      ++present;
+      CHECK((position_of(s.at("robot")) - expected).norm() <= 1e-3);
+    }
+  }
+  CHECK(present >= 1);
+}
+
 }  // namespace
 
 TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve's target",
@@ -485,18 +502,7 @@ TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve
   REQUIRE(std::isfinite(r.reach_start_s));
   // While the user stands still, the target is solve's, to 1 mm; in `present` the robot is
   // there, to 1 mm. (The reach that follows changes q_m and with it the solve.)
-  int present = 0;
-  for (const json& s : r.samples) {
-    const bool still =
-        rad_to_deg((q_of_deg(s.at("q_m_deg")) - standing_q()).cwiseAbs().maxCoeff()) < 1e-3;
-    if (!still || s.at("target").is_null()) continue;
-    CHECK((position_of(s.at("target")) - expected.R_p_G).norm() <= 1e-3);
-    if (s.at("state") == "present") {
-      ++present;
-      CHECK((position_of(s.at("robot")) - expected.R_p_G).norm() <= 1e-3);
-    }
-  }
-  CHECK(present >= 1);
+  check_still_user_target(r, expected.R_p_G);
   // The q* the user reached for is solve's.
   CHECK(rad_to_deg((r.reach_q - expected.q_star).cwiseAbs().maxCoeff()) < 0.5);
 }
@@ -537,18 +543,7 @@ TEST_CASE("handover 1 without a subject: the model from type 13 and the carrying
   CHECK(r.end.at("stream").at("skipped") == 0);
   // The person from the stream is subject(): the target is solve's for it, to 1 mm, and in
   // `present` the robot is there.
-  int present = 0;
-  for (const json& smp : r.samples) {
-    const bool still =
-        rad_to_deg((q_of_deg(smp.at("q_m_deg")) - standing_q()).cwiseAbs().maxCoeff()) < 1e-3;
-    if (!still || smp.at("target").is_null()) continue;
-    CHECK((position_of(smp.at("target")) - expected.R_p_G).norm() <= 1e-3);
-    if (smp.at("state") == "present") {
-      ++present;
-      CHECK((position_of(smp.at("robot")) - expected.R_p_G).norm() <= 1e-3);
-    }
-  }
-  CHECK(present >= 1);
+  check_still_user_target(r, expected.R_p_G);
 }
 
 TEST_CASE("handover 2: the target follows a user who shifts trunk and shoulder, continuously",

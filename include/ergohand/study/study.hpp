@@ -68,7 +68,14 @@ struct StudyConfig {
   /// Before differentiation (docs/metrics.md §8): zero-phase Butterworth, 6 Hz, order 2.
   FilterSpec<double> filter{FilterKind::Butterworth, 6.0, 2, 0, 0};
   StudyScene scene{};
-  SolverOptions solver{};  ///< of the RP optimum
+  /// Of the RP optimum. The wall-time budget is 60 s, a safety net rather than a control loop's
+  /// 50 ms, so that a study's results do not depend on the machine's load (the evaluation
+  /// budgets bound the work, as for `ergohand solve`: docs/cli.md, "Determinism").
+  SolverOptions solver = [] {
+    SolverOptions o;
+    o.max_time_s = 60.0;
+    return o;
+  }();
 };
 
 /// One simulated trial.
