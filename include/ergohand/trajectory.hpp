@@ -157,14 +157,6 @@ class PoseTrajectory {
   static void throw_unless(const PlanResult& r) {
     if (!r.ok()) throw Error(r.error.field, r.error.reason);
   }
-  /// A failure with `status`; its description (a callable giving the Validation) only with
-  /// PlanDiagnostics::Message.
-  template <typename Describe>
-  static PlanResult failure(PlanStatus status, PlanDiagnostics d, Describe&& describe) {
-    if (d == PlanDiagnostics::StatusOnly) return {status, {}};
-    return {status, describe()};
-  }
-
   PlanResult replan_impl(PoseTrajectory& out, Scalar t, const Pose& target, const Limits& limits,
                          const std::vector<Pose>& via, PlanDiagnostics d) const {
     if (!(t >= Scalar(0))) t = Scalar(0);
@@ -256,7 +248,7 @@ class PoseTrajectory {
         {&s.angular_acceleration, "angular_acceleration"}};
     for (const auto& [v, name] : vectors)
       if (!v->allFinite())
-        return failure(PlanStatus::InvalidInput, d, [name = name] {
+        return detail::plan_failure(PlanStatus::InvalidInput, d, [name = name] {
           return Validation{std::string("start.") + name, "must be finite"};
         });
     const std::pair<Scalar, const char*> bounds[] = {
@@ -267,7 +259,7 @@ class PoseTrajectory {
     for (int i = 0; i < 4; ++i) {
       const Scalar norm = vectors[i].first->norm(), limit = bounds[i].first;
       if (norm > limit * (Scalar(1) + Scalar(1e-7)))
-        return failure(PlanStatus::StartBeyondLimits, d, [&] {
+        return detail::plan_failure(PlanStatus::StartBeyondLimits, d, [&] {
           return Validation{std::string("start.") + vectors[i].second,
                             "norm " + std::to_string(norm) + " exceeds limits." + bounds[i].second +
                                 " " + std::to_string(limit)};
@@ -280,12 +272,12 @@ class PoseTrajectory {
   /// squared distances and times lose the target (docs/trajectory.md §6).
   static PlanResult check_position(const Vector3<Scalar>& p, int goal, int n, PlanDiagnostics d) {
     if (!p.allFinite())
-      return failure(PlanStatus::InvalidInput, d, [&] {
+      return detail::plan_failure(PlanStatus::InvalidInput, d, [&] {
         return Validation{goal_name(goal, n) + ".position", "must be finite"};
       });
     const Scalar norm = p.stableNorm();
     if (!(norm <= Scalar(kMaxPosition)))
-      return failure(PlanStatus::InvalidInput, d, [&] {
+      return detail::plan_failure(PlanStatus::InvalidInput, d, [&] {
         char buf[96];
         std::snprintf(buf, sizeof buf, "norm %.6g m exceeds the planner's bound of %g m",
                       static_cast<double>(norm), kMaxPosition);
@@ -298,12 +290,12 @@ class PoseTrajectory {
   /// it is kept bit for bit: the first sample is the start).
   static PlanResult checked_unit(Eigen::Quaternion<Scalar>& q, int goal, int n, PlanDiagnostics d) {
     if (!q.coeffs().allFinite())
-      return failure(PlanStatus::InvalidInput, d, [&] {
+      return detail::plan_failure(PlanStatus::InvalidInput, d, [&] {
         return Validation{goal_name(goal, n) + ".orientation", "must be finite"};
       });
     const Scalar norm = q.norm();
     if (std::abs(norm - Scalar(1)) > Scalar(1e-3))
-      return failure(PlanStatus::InvalidInput, d, [&] {
+      return detail::plan_failure(PlanStatus::InvalidInput, d, [&] {
         return Validation{goal_name(goal, n) + ".orientation",
                           "not a unit quaternion (norm " + std::to_string(norm) + ")"};
       });

@@ -132,6 +132,16 @@ struct PlanResult {
   explicit operator bool() const noexcept { return ok(); }
 };
 
+namespace detail {
+/// A refused plan with `status`; `describe()`, which gives the Validation (and allocates), runs
+/// only with PlanDiagnostics::Message.
+template <typename Describe>
+PlanResult plan_failure(PlanStatus status, PlanDiagnostics d, Describe&& describe) {
+  if (d == PlanDiagnostics::StatusOnly) return {status, {}};
+  return {status, describe()};
+}
+}  // namespace detail
+
 using CartesianLimitsd = CartesianLimits<double>;
 using CartesianPosed = CartesianPose<double>;
 using CartesianStated = CartesianState<double>;

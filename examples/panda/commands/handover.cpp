@@ -149,7 +149,6 @@ void receiver_thread(Shared& sh, online::StreamReceiver& rx, const HandoverReque
                         a.shoulder_from_l5.norm());
           log->push_receiver(ev);
         }
-        if (solver || !sh.solver_error.empty()) return;  // one model per session
         HandoverProblemd problem = r.problem;
         problem.arm = make_arm_model(a, r.side, r.joint_map);
         try {

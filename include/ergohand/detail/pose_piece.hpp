@@ -144,19 +144,17 @@ struct PosePlanner {
   /// piece's checked angular ratio (PoseTrajectory::checked_angular_ratio()).
   static PlanResult plan_segment(const State& s, const Pose& goal, const Limits& lim, Piece& seg,
                                  Hints hints, Scalar& ratio, PlanDiagnostics d) {
-    const bool describe = d == PlanDiagnostics::Message;
     using AxisLim = AxisLimits<Scalar>;
     Scalar need(0);
     if (!plan_group<Scalar>(s.position, goal.position - s.position, s.velocity, s.acceleration,
                             AxisLim{lim.velocity, lim.acceleration, lim.jerk},
-                            hints.valid ? &hints.lin : nullptr, seg.lin, need)) {
-      if (!describe) return {PlanStatus::StartUnstoppable, {}};
-      return {PlanStatus::StartUnstoppable,
-              {"start.acceleration",
-               "cannot be brought to zero within limits.jerk before the speed exceeds "
-               "limits.velocity (needs " +
-                   std::to_string(std::sqrt(need)) + " times the limits)"}};
-    }
+                            hints.valid ? &hints.lin : nullptr, seg.lin, need))
+      return plan_failure(PlanStatus::StartUnstoppable, d, [need] {
+        return Validation{"start.acceleration",
+                          "cannot be brought to zero within limits.jerk before the speed exceeds "
+                          "limits.velocity (needs " +
+                              std::to_string(std::sqrt(need)) + " times the limits)"};
+      });
     seg.q_ref = s.orientation;
     seg.p_end = goal.position;
     // The target's sign nearest the start: the shorter rotation, and sign-continuous samples.
@@ -195,14 +193,13 @@ struct PosePlanner {
         ok = plan_group<Scalar>(Vector3<Scalar>::Zero(), phi_end, s.angular_velocity,
                                 s.angular_acceleration, al, nullptr, seg.ang, need, kStateFrames);
       if (!ok) {
-        if (k == 1.0 && best_ratio < Scalar(0) && !describe)
-          return {PlanStatus::StartUnstoppable, {}};
         if (k == 1.0 && best_ratio < Scalar(0))
-          return {PlanStatus::StartUnstoppable,
-                  {"start.angular_acceleration",
-                   "cannot be brought to zero within limits.angular_jerk before the angular "
-                   "speed exceeds limits.angular_velocity (needs " +
-                       std::to_string(std::sqrt(need)) + " times the limits)"}};
+          return plan_failure(PlanStatus::StartUnstoppable, d, [need] {
+            return Validation{"start.angular_acceleration",
+                              "cannot be brought to zero within limits.angular_jerk before the "
+                              "angular speed exceeds limits.angular_velocity (needs " +
+                                  std::to_string(std::sqrt(need)) + " times the limits)"};
+          });
         continue;
       }
       if (!spinning) {
