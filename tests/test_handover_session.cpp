@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -156,6 +157,36 @@ TEST_CASE("LatestValue: the newest value wins, never a torn one", "[online]") {
   CHECK(older == 0);
   CHECK(taken > 0);
   CHECK(last == kHandOffRounds);
+}
+
+TEST_CASE("SampleChecker measures joint speed between capture times when it has them", "[online]") {
+  const RangeOfMotiond rom = rom_nasa_std_3000<double>();
+  SessionParameters p;  // 15 rad/s
+  // Two samples captured 4 ms apart (0.03 rad: 7.5 rad/s) that arrive 10 µs apart, as when
+  // the receiving thread was delayed and found both waiting.
+  PostureSample a;
+  a.q = 0.5 * (rom.lower + rom.upper);
+  a.arrival_s = 1.0;
+  a.capture_s = 20.000;
+  PostureSample b = a;
+  b.arrival_s = 1.00001;
+  b.capture_s = 20.004;
+  b.q(4) += 0.03;
+  SampleChecker with_capture(rom, p);
+  CHECK(with_capture.check(a) == SampleVerdict::Accepted);
+  CHECK(with_capture.check(b) == SampleVerdict::Accepted);
+  // Without capture times (or with a capture time that does not advance) the arrivals count:
+  // 3000 rad/s.
+  SampleChecker by_arrival(rom, p);
+  PostureSample a2 = a, b2 = b;
+  a2.capture_s = b2.capture_s = std::numeric_limits<double>::quiet_NaN();
+  CHECK(by_arrival.check(a2) == SampleVerdict::Accepted);
+  CHECK(by_arrival.check(b2) == SampleVerdict::JointSpeed);
+  SampleChecker stalled(rom, p);
+  b2 = b;
+  b2.capture_s = a.capture_s;
+  CHECK(stalled.check(a) == SampleVerdict::Accepted);
+  CHECK(stalled.check(b2) == SampleVerdict::JointSpeed);
 }
 
 TEST_CASE("SampleChecker refuses NaN, old, too fast and far-out samples", "[online]") {

@@ -128,7 +128,7 @@ void receiver_thread(Shared& sh, online::StreamReceiver& rx, const HandoverReque
           log->push_posture(p);
         }
         if (!solver) return;
-        const TargetUpdate u = solver->update(PostureSample{s.arrival_s, s.q});
+        const TargetUpdate u = solver->update(PostureSample{s.arrival_s, s.q, s.stream_t_s});
         session.publish(u);
         if (log && !u.valid()) {
           EventRecord ev = event(u.arrival_s, u.plausible() ? "target_refused" : "sample_refused",

@@ -29,9 +29,10 @@ class SampleChecker {
 
   /// The verdict on `s`; an accepted sample becomes the reference of the next. `joint` is set
   /// to the offending joint's index (0–7) for JointSpeed and OutsideRom, −1 otherwise.
-  /// The speed bound compares with the last accepted sample, so after a refused glitch the
-  /// allowed jump grows with the time since: a real movement is accepted again at the latest
-  /// after |Δq| / max_joint_speed_rad_s. Real-time: yes.
+  /// The speed bound compares with the last accepted sample over the time between their
+  /// captures (PostureSample::capture_s; their arrivals when a capture time is unknown), so
+  /// after a refused glitch the allowed jump grows with the time since: a real movement is
+  /// accepted again at the latest after |Δq| / max_joint_speed_rad_s. Real-time: yes.
   [[nodiscard]] SampleVerdict check(const PostureSample& s, int& joint) noexcept {
     joint = -1;
     if (!std::isfinite(s.arrival_s) || !all_finite(s.q)) return SampleVerdict::NotFinite;
@@ -42,7 +43,9 @@ class SampleChecker {
         return SampleVerdict::OutsideRom;
       }
     if (have_last_) {
-      const double dt = s.arrival_s - last_.arrival_s;
+      // Between capture times when both are known and ordered, else between arrivals.
+      const double captured = s.capture_s - last_.capture_s;
+      const double dt = captured > 0.0 ? captured : s.arrival_s - last_.arrival_s;
       for (int i = 0; i < kNumJoints; ++i)
         if (std::abs(s.q(i) - last_.q(i)) > max_speed_ * dt) {
           joint = i;

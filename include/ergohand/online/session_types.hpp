@@ -210,6 +210,10 @@ enum class TargetVerdict : std::uint8_t {
 struct PostureSample {
   double arrival_s{0};                   ///< [s] session clock when its last datagram arrived
   JointVectord q{JointVectord::Zero()};  ///< q_m [rad], library convention (docs/model.md)
+  /// [s] when the sensor captured it, on the sensor's clock (MVN's time stamp); NaN when
+  /// unknown. The joint-speed check uses it: arrival times bunch up when the network or the
+  /// receiving thread is delayed, capture times do not.
+  double capture_s{std::numeric_limits<double>::quiet_NaN()};
 };
 
 /// Counts of the solver thread, cumulative since its start (carried by every TargetUpdate, so
