@@ -84,20 +84,35 @@ if(TARGET Boost::headers)
   target_link_libraries(ergohand_stats INTERFACE ergohand Boost::headers)
 endif()
 
-# Warnings and sanitizers for our own binaries only, never for consumers of the target.
-add_library(ergohand_dev_flags INTERFACE)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(ergohand_dev_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                                                      -Wnon-virtual-dtor -Wcast-align)
-  if(ERGOHAND_WERROR)
-    target_compile_options(ergohand_dev_flags INTERFACE -Werror)
+# Warnings and sanitizers for our own binaries only, never for consumers of the target:
+# ergohand_dev_flags with ERGOHAND_SANITIZE, and ergohand_threads_dev_flags for the
+# multi-threaded program ergohand_panda, with ERGOHAND_SANITIZE_THREADS when that is set (for
+# example "thread": ThreadSanitizer cannot share a process with AddressSanitizer, and
+# ergohand_panda is its own process; docs/online.md §5).
+set(ERGOHAND_SANITIZE_THREADS
+    ""
+    CACHE STRING "Sanitizers for ergohand_panda instead of ERGOHAND_SANITIZE, e.g. thread")
+function(ergohand_add_dev_flags name sanitizers)
+  add_library(${name} INTERFACE)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${name} INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                             -Wnon-virtual-dtor -Wcast-align)
+    if(ERGOHAND_WERROR)
+      target_compile_options(${name} INTERFACE -Werror)
+    endif()
+    if(sanitizers)
+      target_compile_options(${name} INTERFACE -fsanitize=${sanitizers} -fno-omit-frame-pointer
+                                               -fno-sanitize-recover=all)
+      target_link_options(${name} INTERFACE -fsanitize=${sanitizers})
+      target_compile_definitions(${name} INTERFACE ERGOHAND_SANITIZED)
+    endif()
   endif()
-  if(ERGOHAND_SANITIZE)
-    target_compile_options(ergohand_dev_flags INTERFACE -fsanitize=${ERGOHAND_SANITIZE}
-                                                        -fno-omit-frame-pointer -fno-sanitize-recover=all)
-    target_link_options(ergohand_dev_flags INTERFACE -fsanitize=${ERGOHAND_SANITIZE})
-    target_compile_definitions(ergohand_dev_flags INTERFACE ERGOHAND_SANITIZED)
-  endif()
+endfunction()
+ergohand_add_dev_flags(ergohand_dev_flags "${ERGOHAND_SANITIZE}")
+if(ERGOHAND_SANITIZE_THREADS)
+  ergohand_add_dev_flags(ergohand_threads_dev_flags "${ERGOHAND_SANITIZE_THREADS}")
+else()
+  add_library(ergohand_threads_dev_flags ALIAS ergohand_dev_flags)
 endif()
 
 if(ERGOHAND_BUILD_TESTS)

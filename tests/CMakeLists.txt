@@ -198,10 +198,10 @@ catch_discover_tests(test_handover_session TEST_PREFIX "test_handover_session:"
 target_sources(test_no_alloc PRIVATE test_no_alloc_session.cpp)
 # (online O3)
 # The online handover end to end (docs/online.md §5): synthetic MVN users over loopback against
-# `ergohand listen` and `ergohand_panda handover`. Real time: not in the sanitizer suite, where
-# the program's 1 kHz loop and the streamer run several times slower (the session library's
-# tests, test_handover_session and test_no_alloc, run there).
-if(ERGOHAND_BUILD_EXAMPLES AND NOT ERGOHAND_SANITIZE)
+# `ergohand listen` and `ergohand_panda handover`. In a sanitized build only when ergohand_panda
+# has sanitizers of its own (ERGOHAND_SANITIZE_THREADS, the sanitizer suite: ThreadSanitizer
+# on the program's threads, at -O1 like the program).
+if(ERGOHAND_BUILD_EXAMPLES AND (NOT ERGOHAND_SANITIZE OR ERGOHAND_SANITIZE_THREADS))
   add_executable(test_cli_panda_handover test_cli_panda_handover.cpp)
   target_link_libraries(test_cli_panda_handover PRIVATE ergohand_test_main ergohand_xsens
                                                         nlohmann_json::nlohmann_json)

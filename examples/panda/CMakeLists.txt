@@ -9,16 +9,31 @@ add_library(ergohand_panda_core INTERFACE)
 target_include_directories(ergohand_panda_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ergohand_panda_core INTERFACE ergohand::ergohand)
 
+# A backend that links a simulator or libfranka: the static library <name> for the tests,
+# built with ergohand_dev_flags, and when ERGOHAND_SANITIZE_THREADS gives ergohand_panda other
+# sanitizers, a second one, <name>_threads, with those, for ergohand_panda (one process, one
+# set of sanitizers). ERGOHAND_PANDA_<name>_LIB names the one the program links.
+function(ergohand_panda_backend name vendor)
+  set(variants ${name} ergohand_dev_flags)
+  if(ERGOHAND_SANITIZE_THREADS)
+    list(APPEND variants ${name}_threads ergohand_threads_dev_flags)
+  endif()
+  while(variants)
+    list(POP_FRONT variants lib flags)
+    add_library(${lib} STATIC ${ARGN})
+    target_link_libraries(${lib} PUBLIC ergohand_panda_core PRIVATE ${vendor} ${flags})
+    # The 1 kHz loop (Eigen, the impedance law) at -O0 runs slower than real time under the
+    # sanitizers; -O1 keeps them effective (docs/panda.md §7.4).
+    target_compile_options(${lib} PRIVATE $<$<CONFIG:Debug>:-O1>)
+    set(ERGOHAND_PANDA_${name}_LIB ${lib} PARENT_SCOPE)
+  endwhile()
+endfunction()
+
 # --- sim: MuJoCo 2.2.2 (Debian libmujoco-dev + libqhull-dev) ---------------------------------
 # (sim section)
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
-  add_library(ergohand_panda_sim STATIC sim/panda_sim.cpp sim/sim_backend.cpp)
-  target_link_libraries(ergohand_panda_sim PUBLIC ergohand_panda_core PRIVATE mujoco::mujoco
-                                                                               ergohand_dev_flags)
-  # The 1 kHz loop (Eigen, the impedance law) at -O0 runs slower than real time under the
-  # sanitizers; -O1 keeps them effective (docs/panda.md §7.4).
-  target_compile_options(ergohand_panda_sim PRIVATE $<$<CONFIG:Debug>:-O1>)
+  ergohand_panda_backend(ergohand_panda_sim mujoco::mujoco sim/panda_sim.cpp sim/sim_backend.cpp)
 else()
   message(STATUS "ergohand: MuJoCo not found (libmujoco-dev, libqhull-dev): the sim backend and its tests are skipped")
 endif()
@@ -29,9 +44,7 @@ endif()
 # EXACT. scripts/install-libfranka.sh installs it; pass -DCMAKE_PREFIX_PATH=<its prefix>.
 find_package(Franka 0.9.2 EXACT QUIET)
 if(Franka_FOUND)
-  add_library(ergohand_panda_franka STATIC franka/franka_backend.cpp)
-  target_link_libraries(ergohand_panda_franka PUBLIC ergohand_panda_core PRIVATE Franka::Franka
-                                                                                 ergohand_dev_flags)
+  ergohand_panda_backend(ergohand_panda_franka Franka::Franka franka/franka_backend.cpp)
   message(STATUS "ergohand: the franka backend is built against libfranka ${Franka_VERSION} (${Franka_DIR})")
 else()
   message(STATUS "ergohand: libfranka 0.9.2 not found: the franka backend and its tests are skipped (scripts/install-libfranka.sh, then -DCMAKE_PREFIX_PATH=<prefix>)")
@@ -47,15 +60,15 @@ add_executable(ergohand_panda main.cpp commands/handover.cpp)
 target_include_directories(ergohand_panda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ergohand_panda PRIVATE ergohand_panda_core ergohand::optimizer
                                              nlohmann_json::nlohmann_json CLI11::CLI11
-                                             ergohand_xsens ergohand_dev_flags)
+                                             ergohand_xsens ergohand_threads_dev_flags)
 # The tests run this program's moves and online sessions in real time; at -O0 under the
 # sanitizers they are several times slower than that. -O1 keeps the sanitizers effective.
 target_compile_options(ergohand_panda PRIVATE $<$<CONFIG:Debug>:-O1>)
 if(TARGET ergohand_panda_sim)
-  target_link_libraries(ergohand_panda PRIVATE ergohand_panda_sim)
+  target_link_libraries(ergohand_panda PRIVATE ${ERGOHAND_PANDA_ergohand_panda_sim_LIB})
   target_compile_definitions(ergohand_panda PRIVATE ERGOHAND_PANDA_HAVE_SIM=1)
 endif()
 if(TARGET ergohand_panda_franka)
-  target_link_libraries(ergohand_panda PRIVATE ergohand_panda_franka)
+  target_link_libraries(ergohand_panda PRIVATE ${ERGOHAND_PANDA_ergohand_panda_franka_LIB})
   target_compile_definitions(ergohand_panda PRIVATE ERGOHAND_PANDA_HAVE_FRANKA=1)
 endif()
