@@ -21,6 +21,7 @@
 #include <ergohand/types.hpp>
 #include "backend.hpp"
 #include "helpers/synthetic_user.hpp"
+#include "helpers/udp_ports.hpp"
 
 #include <fcntl.h>
 #include <nlohmann/json.hpp>
@@ -50,15 +51,6 @@ namespace {
 
 using namespace ergohand;
 using nlohmann::json;
-
-bool udp_port_bound(std::uint16_t port) {
-  std::ifstream in("/proc/net/udp");
-  char needle[8];
-  std::snprintf(needle, sizeof needle, ":%04X ", port);
-  for (std::string line; std::getline(in, line);)
-    if (line.find(needle) != std::string::npos && line.find(needle) < 24) return true;
-  return false;
-}
 
 /// Runs an empty 1 kHz loop paced by panda::CyclePacer for `seconds` and counts how late its
 /// cycles started: what the machine itself costs every real-time loop on it.
@@ -147,7 +139,7 @@ int main(int argc, char** argv) {
     std::ofstream f(input);
     f << request.dump();
   }
-  const std::uint16_t port = xsens::UdpReceiver(0, "127.0.0.1").port();
+  const std::uint16_t port = test::free_udp_port();
   char timeout[32];
   std::snprintf(timeout, sizeof timeout, "%g", duration_s);
   std::vector<std::string> args{ERGOHAND_PANDA_PATH,
@@ -178,7 +170,7 @@ int main(int argc, char** argv) {
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) return fail("cannot start " + std::string(ERGOHAND_PANDA_PATH));
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!udp_port_bound(port)) {
+  while (!test::udp_port_bound(port)) {
     int status = 0;
     if (std::chrono::steady_clock::now() > give_up || ::waitpid(pid, &status, WNOHANG) == pid)
       return fail("handover did not bind its port: " + read_file(err));

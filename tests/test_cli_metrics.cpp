@@ -36,12 +36,7 @@ test::Recording recording() {
 
 /// The CLI's output parsed; fails the test unless it exited 0 with one JSON line.
 json run_ok(const std::vector<std::string>& args, const std::string& input) {
-  const Run r = run_cli(args, input);
-  INFO("stderr: " << r.err);
-  REQUIRE(r.exit_code == 0);
-  CHECK(r.err.empty());
-  REQUIRE(test::lines_of(r.out).size() == 1);
-  return json::parse(r.out);
+  return json::parse(test::run_ok(args, input));
 }
 
 /// The library's answer on the same data, after the CSV's degree round trip.

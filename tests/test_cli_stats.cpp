@@ -70,14 +70,7 @@ std::string request(const TempFile& csv, const std::string& extra = "") {
          extra + "}";
 }
 
-json run_ok(const std::string& input) {
-  const Run r = run_cli({"stats"}, input);
-  INFO("stderr: " << r.err);
-  REQUIRE(r.exit_code == 0);
-  CHECK(r.err.empty());
-  REQUIRE(test::lines_of(r.out).size() == 1);
-  return json::parse(r.out);
-}
+json run_ok(const std::string& input) { return json::parse(test::run_ok({"stats"}, input)); }
 
 std::vector<std::string> keys(const json& j) {
   std::vector<std::string> k;

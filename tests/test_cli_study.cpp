@@ -26,14 +26,7 @@ using json = nlohmann::ordered_json;
 #ifndef ERGOHAND_SANITIZED
 namespace {
 
-json run_ok(const std::string& request) {
-  const Run r = run_cli({"study"}, request);
-  INFO("stderr: " << r.err);
-  REQUIRE(r.exit_code == 0);
-  CHECK(r.err.empty());
-  REQUIRE(test::lines_of(r.out).size() == 1);
-  return json::parse(r.out);
-}
+json run_ok(const std::string& request) { return json::parse(test::run_ok({"study"}, request)); }
 
 constexpr int kRepetitions = 5;
 

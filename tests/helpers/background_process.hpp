@@ -5,8 +5,8 @@
 /// port helpers those tests need.
 #pragma once
 
-#include "../../examples/xsens/udp.hpp"
 #include "cli_runner.hpp"
+#include "udp_ports.hpp"
 
 #include <catch2/catch.hpp>
 #include <fcntl.h>
@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -113,20 +112,6 @@ inline Run run_program(const std::string& program, const std::vector<std::string
   r.out = out.read();
   r.err = err.read();
   return r;
-}
-
-/// A UDP port that was free a moment ago (bound to port 0, then released).
-inline std::uint16_t free_udp_port() { return xsens::UdpReceiver(0, "127.0.0.1").port(); }
-
-/// Whether some socket has UDP port `port` bound (Linux: /proc/net/udp lists local ports in
-/// hex), so that a test can wait for a listener without binding the port itself.
-inline bool udp_port_bound(std::uint16_t port) {
-  std::ifstream in("/proc/net/udp");
-  char needle[8];
-  std::snprintf(needle, sizeof needle, ":%04X ", port);
-  for (std::string line; std::getline(in, line);)
-    if (line.find(needle) != std::string::npos && line.find(needle) < 24) return true;
-  return false;
 }
 
 /// Waits until `port` is bound (at most `limit_s`); false if it never was.

@@ -114,6 +114,17 @@ inline std::vector<std::string> lines_of(const std::string& text) {
   return lines;
 }
 
+/// Runs `ergohand args...` with `input` on stdin and returns its stdout; fails the test unless
+/// it exited 0, wrote nothing on stderr and one line on stdout (the JSON answer).
+inline std::string run_ok(const std::vector<std::string>& args, const std::string& input) {
+  const Run r = run_cli(args, input);
+  INFO("stderr: " << r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.empty());
+  REQUIRE(lines_of(r.out).size() == 1);
+  return r.out;
+}
+
 /// Checks the contract for a rejected single request: exit 2, nothing on stdout, exactly one
 /// stderr line starting with "error: <field>: ".
 inline void require_rejected(const Run& r, const std::string& field) {
