@@ -480,8 +480,9 @@ void check_still_user_target(const SessionRun& r, const Vector3d& expected) {
 TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve's target",
           "[online][handover]") {
   const double rate = GENERATE(60.0, 240.0);
-  // dry: the logged robot pose is the command. (On sim the impedance-controlled robot holds
-  // 2.7 mm off the target and the retreat ends 8 mm/s short of rest: docs/online.md §5.)
+  // dry: the logged robot pose is the command. (On sim the impedance-controlled robot arrives
+  // 2.6 mm behind the command and settles in a slow oscillation of about 1 mm in `present`:
+  // docs/online.md §5.)
   const std::string backend = "dry";
   INFO(rate << " Hz, " << backend);
   SessionSetup setup;
