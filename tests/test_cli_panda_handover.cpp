@@ -33,6 +33,15 @@
 #error "ERGOHAND_MAIN_CLI_PATH must name the ergohand binary"
 #endif
 
+// The MVN stream rates of every case. In the sanitizer suite, where ergohand_panda runs under
+// ThreadSanitizer (docs/online.md §5), each case runs once, at the faster rate: the one with
+// the most interleavings of the program's threads per second.
+#ifdef ERGOHAND_SANITIZED
+#define ERGOHAND_STREAM_RATES 240.0
+#else
+#define ERGOHAND_STREAM_RATES 60.0, 240.0
+#endif
+
 namespace {
 
 using nlohmann::json;
@@ -92,7 +101,7 @@ TEST_CASE("synthetic user: the euler mapping gives q back, the points match the 
 
 TEST_CASE("synthetic user: ergohand listen decodes the streamed q (60 and 240 Hz, with faults)",
           "[online][synthetic][stream]") {
-  const double rate = GENERATE(60.0, 240.0);
+  const double rate = GENERATE(ERGOHAND_STREAM_RATES);
   const bool faults = GENERATE(false, true);
   INFO(rate << " Hz, faults " << faults);
   const SyntheticBody body(subject());
@@ -479,7 +488,7 @@ void check_still_user_target(const SessionRun& r, const Vector3d& expected) {
 
 TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve's target",
           "[online][handover]") {
-  const double rate = GENERATE(60.0, 240.0);
+  const double rate = GENERATE(ERGOHAND_STREAM_RATES);
   // dry: the logged robot pose is the command. (On sim the impedance-controlled robot arrives
   // 2.6 mm behind the command and settles in a slow oscillation of about 1 mm in `present`:
   // docs/online.md §5.)
@@ -510,7 +519,7 @@ TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve
 
 TEST_CASE("handover 1 without a subject: the model from type 13 and the carrying angle",
           "[online][handover]") {
-  const double rate = GENERATE(60.0, 240.0);
+  const double rate = GENERATE(ERGOHAND_STREAM_RATES);
   INFO(rate << " Hz, dry");
   SessionSetup setup;
   setup.request.erase("subject");
@@ -549,7 +558,7 @@ TEST_CASE("handover 1 without a subject: the model from type 13 and the carrying
 
 TEST_CASE("handover 2: the target follows a user who shifts trunk and shoulder, continuously",
           "[online][handover]") {
-  const double rate = GENERATE(60.0, 240.0);
+  const double rate = GENERATE(ERGOHAND_STREAM_RATES);
   INFO(rate << " Hz, dry");
   SessionSetup setup;  // dry: the logged robot pose is the command itself
   // The trunk, shoulder abduction and flexion and the wrist blocked: the optimal posture keeps
@@ -602,7 +611,7 @@ TEST_CASE("handover 2: the target follows a user who shifts trunk and shoulder, 
 
 TEST_CASE("handover 3: a stream that stops for 150 ms mid-approach: stop, hold, resume",
           "[online][handover]") {
-  const double rate = GENERATE(60.0, 240.0);
+  const double rate = GENERATE(ERGOHAND_STREAM_RATES);
   INFO(rate << " Hz, dry");
   SessionSetup setup;
   setup.schedule.rate_hz = rate;
@@ -666,7 +675,7 @@ TEST_CASE("handover 3: a stream that stops for 150 ms mid-approach: stop, hold, 
 
 TEST_CASE("handover 4: a stream that never resumes: aborted, the robot at rest",
           "[online][handover]") {
-  const double rate = GENERATE(60.0, 240.0);
+  const double rate = GENERATE(ERGOHAND_STREAM_RATES);
   INFO(rate << " Hz, dry");
   SessionSetup setup;
   setup.schedule.rate_hz = rate;
@@ -704,7 +713,7 @@ TEST_CASE("handover 4: a stream that never resumes: aborted, the robot at rest",
 
 TEST_CASE("handover 5: garbage, duplicate and reordered datagrams: every good sample used",
           "[online][handover]") {
-  const double rate = GENERATE(60.0, 240.0);
+  const double rate = GENERATE(ERGOHAND_STREAM_RATES);
   INFO(rate << " Hz, dry");
   SessionSetup setup;
   setup.schedule.rate_hz = rate;
