@@ -199,8 +199,8 @@ target_sources(test_no_alloc PRIVATE test_no_alloc_session.cpp)
 # (online O3)
 # The online handover end to end (docs/online.md §5): synthetic MVN users over loopback against
 # `ergohand listen` and `ergohand_panda handover`. In a sanitized build only when ergohand_panda
-# has sanitizers of its own (ERGOHAND_SANITIZE_THREADS, the sanitizer suite: ThreadSanitizer
-# on the program's threads, at -O1 like the program).
+# has sanitizers of its own (ERGOHAND_SANITIZE_THREADS; in the sanitizer suite ThreadSanitizer
+# watches the program's threads while this test, under ASan + UBSan, drives it).
 if(ERGOHAND_BUILD_EXAMPLES AND (NOT ERGOHAND_SANITIZE OR ERGOHAND_SANITIZE_THREADS))
   add_executable(test_cli_panda_handover test_cli_panda_handover.cpp)
   target_link_libraries(test_cli_panda_handover PRIVATE ergohand_test_main ergohand_xsens
