@@ -7,6 +7,7 @@
 
 #include "../dry_backend.hpp"
 #include "../json.hpp"
+#include "../json_lines.hpp"
 #include "../motion.hpp"
 #if ERGOHAND_PANDA_HAVE_SIM
 #include "../sim/sim_backend.hpp"
@@ -15,9 +16,6 @@
 #include "../franka/franka_backend.hpp"
 #endif
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <memory>
 #include <string>
 
@@ -140,56 +138,37 @@ inline void check_before_moving(const MoveRequest& r) {
   if (!ap.reachable) throw Failure("target", "unreachable: approach: " + ap.message);
 }
 
-/// --log: one JSON line per cycle, written with stdio (buffered).
+/// --log: one JSON line per cycle (json_lines.hpp).
 class JsonLinesLog final : public CycleLog {
  public:
   /// @throws Failure("--log", …) when the file cannot be created
-  explicit JsonLinesLog(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
-    if (!file_)
-      throw Failure("--log",
-                    "cannot open " + cli::quote(path) + " for writing: " + std::strerror(errno));
+  explicit JsonLinesLog(const std::string& path) {
+    if (const std::string why = file_.open(path); !why.empty())
+      throw Failure("--log", "cannot open " + cli::quote(path) + " for writing: " + why);
   }
-  ~JsonLinesLog() override { close(); }
-  JsonLinesLog(const JsonLinesLog&) = delete;
-  JsonLinesLog& operator=(const JsonLinesLog&) = delete;
 
   void record(const CycleRecord& c) override {
-    std::fprintf(file_, "{\"t_s\":%.6g,\"phase\":\"%s\",\"commanded\":", c.t_s, to_string(c.phase));
-    pose(c.commanded);
-    std::fputs(",\"measured\":", file_);
-    pose(c.measured);
-    std::fputs(",\"q_deg\":", file_);
-    array(rad_to_deg(c.q));
+    file_.text("{\"t_s\":");
+    file_.number(c.t_s);
+    file_.text(",\"phase\":");
+    file_.string(to_string(c.phase));
+    file_.text(",\"commanded\":");
+    file_.pose(pose_array(c.commanded));
+    file_.text(",\"measured\":");
+    file_.pose(pose_array(c.measured));
+    file_.text(",\"q_deg\":");
+    file_.array(rad_to_deg(c.q));
     if (c.has_tau) {
-      std::fputs(",\"tau\":", file_);
-      array(c.tau);
+      file_.text(",\"tau\":");
+      file_.array(c.tau);
     }
-    std::fputs("}\n", file_);
+    file_.text("}\n");
   }
   /// Flushes and closes. @return false on a write error
-  bool close() {
-    if (!file_) return true;
-    const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
-    std::fclose(file_);
-    file_ = nullptr;
-    return ok;
-  }
+  bool close() { return file_.close(); }
 
  private:
-  void array(const Joints& v) {
-    std::fputc('[', file_);
-    for (int i = 0; i < 7; ++i) std::fprintf(file_, i ? ",%.10g" : "%.10g", v(i));
-    std::fputc(']', file_);
-  }
-  void pose(const Isometry3d& T) {
-    Eigen::Quaterniond q(T.linear());
-    if (q.w() < 0) q.coeffs() = -q.coeffs();
-    const Eigen::Vector3d p = T.translation();
-    std::fprintf(file_,
-                 "{\"position\":[%.10g,%.10g,%.10g],\"quaternion_wxyz\":[%.10g,%.10g,%.10g,%.10g]}",
-                 p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
-  }
-  std::FILE* file_;
+  JsonLinesFile file_;
 };
 
 /// The summary line of §9: non-finite final errors (no cycle ran) are null.

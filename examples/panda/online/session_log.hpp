@@ -16,33 +16,18 @@
 /// "quaternion_wxyz": [4]} of the TCP G in R; angles in degrees; a non-finite number is null.
 #pragma once
 
-#include <ergohand/types.hpp>
+#include "../json_lines.hpp"
 #include "spsc_ring.hpp"
-
-#include <Eigen/Geometry>
 
 #include <array>
 #include <atomic>
-#include <cerrno>
 #include <chrono>
-#include <cmath>
-#include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <thread>
 
 namespace ergohand::panda::online {
-
-/// A pose as 7 numbers: position [m] then the quaternion (w, x, y, z), w ≥ 0.
-using PoseArray = std::array<double, 7>;
-
-/// The pose as PoseArray. Real-time: yes.
-[[nodiscard]] inline PoseArray pose_array(const Isometry3d& T) noexcept {
-  Eigen::Quaterniond q(T.linear());
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  const Eigen::Vector3d p = T.translation();
-  return {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
-}
 
 /// One sample line.
 struct SampleRecord {
@@ -92,12 +77,7 @@ inline void set_text(EventRecord& e, const char* s) noexcept {
 class SessionLog {
  public:
   /// Opens the file. @return "" or why it cannot be opened
-  std::string open(const std::string& path) {
-    file_ = std::fopen(path.c_str(), "w");
-    if (!file_) return std::strerror(errno);
-    return "";
-  }
-  ~SessionLog() { close(); }
+  std::string open(const std::string& path) { return file_.open(path); }
   SessionLog() = default;
   SessionLog(const SessionLog&) = delete;
   SessionLog& operator=(const SessionLog&) = delete;
@@ -121,17 +101,9 @@ class SessionLog {
   /// Records dropped because a ring was full.
   [[nodiscard]] long dropped() const noexcept { return dropped_.load(); }
   /// Writes one already formatted line (after the writer thread has ended).
-  void write_line(const std::string& line) {
-    if (file_) std::fprintf(file_, "%s\n", line.c_str());
-  }
+  void write_line(const std::string& line) { file_.line(line); }
   /// Flushes and closes. @return false on a write error
-  bool close() {
-    if (!file_) return true;
-    const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
-    std::fclose(file_);
-    file_ = nullptr;
-    return ok;
-  }
+  bool close() { return file_.close(); }
 
  private:
   void count(bool pushed) noexcept {
@@ -149,118 +121,87 @@ class SessionLog {
     while (samples_.pop(s)) any = write(s) || any;
     return any;
   }
-  void number(double x) {
-    if (std::isfinite(x))
-      std::fprintf(file_, "%.10g", x);
-    else
-      std::fputs("null", file_);
-  }
-  template <std::size_t N>
-  void array(const std::array<double, N>& v, double scale = 1.0) {
-    std::fputc('[', file_);
-    for (std::size_t i = 0; i < N; ++i) {
-      if (i) std::fputc(',', file_);
-      number(v[i] * scale);
-    }
-    std::fputc(']', file_);
-  }
-  void pose(const PoseArray& p) {
-    std::fprintf(file_,
-                 "{\"position\":[%.10g,%.10g,%.10g],\"quaternion_wxyz\":[%.10g,%.10g,%.10g,%.10g]}",
-                 p[0], p[1], p[2], p[3], p[4], p[5], p[6]);
-  }
-  void string(const char* s) {
-    std::fputc('"', file_);
-    for (; *s; ++s) {
-      const unsigned char c = static_cast<unsigned char>(*s);
-      if (c == '"' || c == '\\')
-        std::fprintf(file_, "\\%c", c);
-      else if (c < 0x20)
-        std::fprintf(file_, "\\u%04x", c);
-      else
-        std::fputc(c, file_);
-    }
-    std::fputc('"', file_);
-  }
   bool write(const SampleRecord& r) {
-    if (!file_) return false;
+    if (!file_.is_open()) return false;
     constexpr double kDeg = 180.0 / 3.14159265358979323846;
-    std::fputs("{\"t_s\":", file_);
-    number(r.t_s);
-    std::fputs(",\"cycle_s\":", file_);
-    number(r.cycle_s);
-    std::fputs(",\"q_m_deg\":", file_);
-    array(r.q_m, kDeg);
-    std::fputs(",\"q_star_deg\":", file_);
+    file_.text("{\"t_s\":");
+    file_.number(r.t_s);
+    file_.text(",\"cycle_s\":");
+    file_.number(r.cycle_s);
+    file_.text(",\"q_m_deg\":");
+    file_.array(r.q_m, kDeg);
+    file_.text(",\"q_star_deg\":");
     if (r.has_q_star)
-      array(r.q_star, kDeg);
+      file_.array(r.q_star, kDeg);
     else
-      std::fputs("null", file_);
-    std::fputs(",\"psi_measured\":", file_);
-    number(r.psi_measured);
-    std::fputs(",\"psi\":", file_);
-    number(r.psi);
-    std::fputs(",\"target\":", file_);
+      file_.text("null");
+    file_.text(",\"psi_measured\":");
+    file_.number(r.psi_measured);
+    file_.text(",\"psi\":");
+    file_.number(r.psi);
+    file_.text(",\"target\":");
     if (r.has_target)
-      pose(r.target);
+      file_.pose(r.target);
     else
-      std::fputs("null", file_);
-    std::fputs(",\"robot\":", file_);
-    pose(r.robot);
-    std::fputs(",\"state\":", file_);
-    string(r.state);
-    std::fputs(",\"verdict\":", file_);
-    string(r.verdict);
-    std::fputs(",\"latency_us\":", file_);
-    number(r.latency_us);
-    std::fputs("}\n", file_);
+      file_.text("null");
+    file_.text(",\"robot\":");
+    file_.pose(r.robot);
+    file_.text(",\"state\":");
+    file_.string(r.state);
+    file_.text(",\"verdict\":");
+    file_.string(r.verdict);
+    file_.text(",\"latency_us\":");
+    file_.number(r.latency_us);
+    file_.text("}\n");
     return true;
   }
   bool write(const PostureRecord& p) {
-    if (!file_) return false;
+    if (!file_.is_open()) return false;
     constexpr double kDeg = 180.0 / 3.14159265358979323846;
-    std::fputs("{\"t_s\":", file_);
-    number(p.t_s);
-    std::fprintf(file_, ",\"event\":\"posture\",\"sample\":%u,\"stream_t_s\":", p.sample);
-    number(p.stream_t_s);
-    std::fputs(",\"q_deg\":", file_);
-    array(p.q, kDeg);
-    std::fputs("}\n", file_);
+    file_.text("{\"t_s\":");
+    file_.number(p.t_s);
+    file_.text(",\"event\":\"posture\",\"sample\":");
+    file_.number(p.sample);
+    file_.text(",\"stream_t_s\":");
+    file_.number(p.stream_t_s);
+    file_.text(",\"q_deg\":");
+    file_.array(p.q, kDeg);
+    file_.text("}\n");
     return true;
   }
   bool write(const EventRecord& e) {
-    if (!file_) return false;
-    std::fputs("{\"t_s\":", file_);
-    number(e.t_s);
-    std::fputs(",\"event\":", file_);
-    string(e.event);
+    if (!file_.is_open()) return false;
+    file_.text("{\"t_s\":");
+    file_.number(e.t_s);
+    file_.text(",\"event\":");
+    file_.string(e.event);
     if (e.detail) {
-      std::fputs(",\"detail\":", file_);
-      string(e.detail);
+      file_.text(",\"detail\":");
+      file_.string(e.detail);
     }
     if (e.from) {
-      std::fputs(",\"from\":", file_);
-      string(e.from);
+      file_.text(",\"from\":");
+      file_.string(e.from);
     }
     if (e.has_value) {
-      std::fputs(",", file_);
-      string(e.value_name);
-      std::fputc(':', file_);
-      number(e.value);
+      file_.text(",");
+      file_.string(e.value_name);
+      file_.text(":");
+      file_.number(e.value);
     }
     if (e.has_pose) {
-      std::fputs(",\"pose\":", file_);
-      pose(e.pose);
+      file_.text(",\"pose\":");
+      file_.pose(e.pose);
     }
     if (e.text[0] != '\0') {
-      std::fputs(",\"message\":", file_);
-      string(e.text);
+      file_.text(",\"message\":");
+      file_.string(e.text);
     }
-    std::fputs("}\n", file_);
+    file_.text("}\n");
     return true;
   }
 
-  std::FILE* file_{nullptr};
+  JsonLinesFile file_;
   SpscRing<SampleRecord, 4096> samples_;
   SpscRing<EventRecord, 1024> control_, solver_, receiver_;
   SpscRing<PostureRecord, 4096> postures_;
