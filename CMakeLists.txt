@@ -145,6 +145,14 @@ if(ERGOHAND_INSTALL)
       NAMESPACE ergohand::
       DESTINATION ${ERGOHAND_CMAKE_DIR})
   endif()
+  # ergohand::stats likewise: the config loads it (and looks for Boost) only when wanted.
+  if(TARGET ergohand_stats)
+    install(TARGETS ergohand_stats EXPORT ergohandStatsTargets)
+    install(
+      EXPORT ergohandStatsTargets
+      NAMESPACE ergohand::
+      DESTINATION ${ERGOHAND_CMAKE_DIR})
+  endif()
   configure_package_config_file(cmake/ergohandConfig.cmake.in
                                 ${CMAKE_CURRENT_BINARY_DIR}/ergohandConfig.cmake
                                 INSTALL_DESTINATION ${ERGOHAND_CMAKE_DIR})
