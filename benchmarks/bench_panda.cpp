@@ -160,9 +160,13 @@ TrajectorySample<double> bench_sample(const Joints& q) {
   return d;
 }
 
+/// Arg 0: no mass matrix; 1: with M, the diagonal damping (ζ = 0); 2: with M, the damping
+/// designed from Λ (ζ = 1, the default).
 void BM_PandaImpedanceStep(benchmark::State& state) {
   const auto& qs = postures();
-  ImpedanceController ctl;
+  ImpedanceGains gains;
+  if (state.range(0) == 1) gains.damping_ratio = 0.0;
+  ImpedanceController ctl(gains);
   const Matrix7 M = bench_mass();
   const Matrix7* mass = state.range(0) != 0 ? &M : nullptr;
   const TrajectorySample<double> d = bench_sample(libfranka_start_posture());
@@ -175,9 +179,10 @@ void BM_PandaImpedanceStep(benchmark::State& state) {
     benchmark::DoNotOptimize(out.tau.data());
   }
 }
-BENCHMARK(BM_PandaImpedanceStep)->Arg(0)->Arg(1)->Apply(bench::with_statistics);
+BENCHMARK(BM_PandaImpedanceStep)->Arg(0)->Arg(1)->Arg(2)->Apply(bench::with_statistics);
 
-/// 100,000 control steps (with the mass matrix), each timed: p50, p99, max [µs].
+/// 100,000 control steps (with the mass matrix and the designed damping), each timed: p50,
+/// p99, max [µs].
 void BM_PandaImpedanceStepPercentiles(benchmark::State& state) {
   const auto& qs = postures();
   ImpedanceController ctl;

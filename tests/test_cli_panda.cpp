@@ -228,6 +228,11 @@ TEST_CASE("move: bad input is refused before anything moves", "[panda][cli][move
   r = good;
   r["gains"] = {{"translational_stiffness", -5}};
   require_error(run_cli(dry, r.dump()), "gains.translational_stiffness", "must be a finite number");
+  r["gains"] = {{"damping_ratio", -1}};
+  require_error(run_cli(dry, r.dump()), "gains.damping_ratio", "must be a finite number >= 0");
+  r["gains"] = {{"damping_ratio", 0.7}, {"rotational_damping", 5}};
+  require_error(run_cli(dry, r.dump()), "gains.damping_ratio",
+                "cannot be combined with translational_damping or rotational_damping");
   r = good;
   r["hold_s"] = 1000;
   require_error(run_cli(dry, r.dump()), "hold_s", "outside [0, 600] s");
@@ -470,6 +475,10 @@ TEST_CASE("handover: bad session parameters are exit 2 naming the field",
   require_error(run_handover(r), "session.grasp_radius_m", "expected a number, got string");
   r["session"] = {{"grasp_force_n", 500}};
   require_error(run_handover(r), "session.grasp_force_n", "500 is outside (0, 100]");
+  r["session"] = {{"arrival_tolerance_m", 0.0}};
+  require_error(run_handover(r), "session.arrival_tolerance_m", "0 is outside (0, 0.05]");
+  r["session"] = {{"arrival_timeout_s", 11}};
+  require_error(run_handover(r), "session.arrival_timeout_s", "11 is outside [0, 10]");
   r["session"] = {{"watchdog", 0.1}};
   require_error(run_handover(r), "session.watchdog", "unknown member");
   r["session"] = 3;

@@ -41,6 +41,12 @@
 #else
 #define ERGOHAND_STREAM_RATES 60.0, 240.0
 #endif
+// Scenario 1 runs on the simulated robot too when the sim backend is built (MuJoCo).
+#if ERGOHAND_PANDA_HAVE_SIM
+#define ERGOHAND_HANDOVER_BACKENDS "dry", "sim"
+#else
+#define ERGOHAND_HANDOVER_BACKENDS "dry"
+#endif
 
 namespace {
 
@@ -277,9 +283,12 @@ struct SessionSetup {
   StreamSchedule schedule{};
   PostureScript script{standing_q()};
   /// Once the log says `present`, the user's hand moves to the q* the session follows
-  /// (grasp detection: the hand at the object), over reach_s.
+  /// (grasp detection: the hand at the object), over reach_s, reach_delay_s later: the
+  /// samples the session uses first in `present` are still those of the posture it presented
+  /// for (the log is read every 10 ms, and a sample can come after the state line).
   bool reach_when_present{true};
   double reach_s{0.4};
+  double reach_delay_s{0.1};
 };
 
 /// One finished run of `ergohand_panda handover`, its log split by kind.
@@ -371,7 +380,7 @@ SessionRun run_session(const SessionSetup& setup) {
     if (line.empty()) continue;
     const JointVectord q_star = q_of_deg(json::parse(line).at("q_star_deg"));
     std::lock_guard<std::mutex> lock(reach.mutex);
-    reach.t0 = streamer.now_s();
+    reach.t0 = streamer.now_s() + setup.reach_delay_s;
     reach.from = script.at(reach.t0);
     reach.to = q_star;
     out.reach_start_s = reach.t0;
@@ -489,10 +498,9 @@ void check_still_user_target(const SessionRun& r, const Vector3d& expected) {
 TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve's target",
           "[online][handover]") {
   const double rate = GENERATE(ERGOHAND_STREAM_RATES);
-  // dry: the logged robot pose is the command. (On sim the impedance-controlled robot arrives
-  // 2.6 mm behind the command and settles in a slow oscillation of about 1 mm in `present`:
-  // docs/online.md §5.)
-  const std::string backend = "dry";
+  // dry: the logged robot pose is the command; sim: the impedance-controlled robot in MuJoCo,
+  // which `present` waits for (arrival_tolerance_m).
+  const std::string backend = GENERATE(as<std::string>{}, ERGOHAND_HANDOVER_BACKENDS);
   INFO(rate << " Hz, " << backend);
   SessionSetup setup;
   setup.backend = backend;

@@ -84,6 +84,10 @@ TEST_CASE("validate(SessionParameters) names the field and the reason", "[online
        "must be finite, got inf"},
       {[](SessionParameters& p) { p.release_s = -1.0; }, "session.release_s",
        "-1 is outside [0, 10]"},
+      {[](SessionParameters& p) { p.arrival_tolerance_m = 0.0; }, "session.arrival_tolerance_m",
+       "0 is outside (0, 0.05]"},
+      {[](SessionParameters& p) { p.arrival_timeout_s = NAN; }, "session.arrival_timeout_s",
+       "must be finite, got nan"},
       {[](SessionParameters& p) { p.max_joint_speed_rad_s = 0.0; }, "session.max_joint_speed_rad_s",
        "0 is outside (0, 100]"},
       {[](SessionParameters& p) { p.rom_margin_rad = 4.0; }, "session.rom_margin_rad",
@@ -337,6 +341,67 @@ TEST_CASE("a session from idle to done: approach, present, grasp by dwell, relea
   CHECK(loop.out.counters.stream_gaps == 0);
   CHECK(session.latency().count() == loop.out.counters.updates);
   CHECK(session.latency().max_s() < 1.5e-3);  // published at t, consumed at t
+}
+
+TEST_CASE("present begins when the measured robot is at the grasp pose, or after a timeout",
+          "[online]") {
+  SessionParameters p;
+  HandoverSession session(p, Isometry3d::Identity());
+  const HandoverTargetd target = test::session_target(Vector3d(0.6, 0.1, 0.3), 0.3);
+  // The robot follows the command with a first-order lag of 0.2 s, plus a constant offset.
+  struct Run {
+    double t_command_arrived = NAN, error_then = NAN, t_present = NAN, error_at_present = NAN;
+    std::uint32_t events_at_present = 0;
+  };
+  const auto run = [&](const Vector3d& offset) {
+    Run r;
+    SessionInput in;
+    SessionOutput out;
+    in.R_T_G = test::session_home();
+    Vector3d robot = in.R_T_G.translation();
+    std::uint64_t seq = 0;
+    for (int k = 0; k < 20000 && std::isnan(r.t_present); ++k) {
+      in.t_s = 1e-3 * k;
+      if (k % 10 == 0)
+        session.publish(test::valid_update(++seq, in.t_s, target, Vector3d(0, 0, 2)));
+      session.step(in, out);
+      const double error = (in.R_T_G.translation() - target.grasp.translation()).norm();
+      const bool command_there =
+          (out.command.position - target.grasp.translation()).norm() < 1e-9 &&
+          out.command.velocity.norm() < 1e-12;
+      if (command_there && std::isnan(r.t_command_arrived)) {
+        r.t_command_arrived = in.t_s;
+        r.error_then = error;
+      }
+      if (out.state == SessionState::Present) {
+        r.t_present = in.t_s;
+        r.events_at_present = out.events;
+        r.error_at_present = error;  // what the session saw in this cycle
+      }
+      robot += (1e-3 / 0.2) * (out.command.position - robot);
+      in.R_T_G.matrix() = out.command.pose;
+      in.R_T_G.translation() = robot + offset;
+    }
+    return r;
+  };
+  SECTION("a lagging robot: present once it is within arrival_tolerance_m") {
+    const Run r = run(Vector3d::Zero());
+    REQUIRE(std::isfinite(r.t_present));
+    REQUIRE(r.error_then > 2 * p.arrival_tolerance_m);  // the command arrived first
+    CHECK(r.t_present > r.t_command_arrived);
+    CHECK(r.t_present < r.t_command_arrived + p.arrival_timeout_s);
+    CHECK(r.error_at_present <= p.arrival_tolerance_m);
+    CHECK((r.events_at_present & kEventArrivalTimeout) == 0);
+    CHECK(session.counters().arrival_timeouts == 0);
+  }
+  SECTION("a robot that stays 2 mm off: present arrival_timeout_s after the command arrived") {
+    const Run r = run(Vector3d(0.0, 0.002, 0.0));
+    REQUIRE(std::isfinite(r.t_present));
+    CHECK(r.t_present - r.t_command_arrived == Approx(p.arrival_timeout_s).margin(2e-3));
+    CHECK((r.events_at_present & kEventArrivalTimeout) != 0);
+    CHECK(session.counters().arrival_timeouts == 1);
+    CHECK(r.error_at_present == Approx(0.002).margin(1e-5));
+  }
 }
 
 TEST_CASE("grasp by force: an external force above the threshold releases at once", "[online]") {

@@ -16,6 +16,7 @@
 #include "kinematics.hpp"
 #include "motion.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -161,6 +162,89 @@ TEST_CASE("the acceleration feed-forward makes J·M⁻¹·τ the desired acceler
   CHECK(out.tau.norm() < 1e-9);
 }
 
+/// The closed loop Λ·ë + D·ė + K·e = 0 as ż = A·z, z = (e; ė): its eigenvalues. Test-only
+/// (EigenSolver allocates).
+Eigen::VectorXcd closed_loop_poles(const Vector6& stiffness,
+                                   const Eigen::Matrix<double, 6, 6>& Lambda,
+                                   const Eigen::Matrix<double, 6, 6>& D) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(12, 12);
+  A.topRightCorner<6, 6>().setIdentity();
+  const Eigen::Matrix<double, 6, 6> K = stiffness.asDiagonal();
+  A.bottomLeftCorner<6, 6>() = -Lambda.llt().solve(K);
+  A.bottomRightCorner<6, 6>() = -Lambda.llt().solve(D);
+  return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
+}
+
+TEST_CASE("the damping designed from the inertia gives every mode the damping ratio",
+          "[panda][controller]") {
+  Vector6 stiffness;
+  stiffness << 1000.0, 1000.0, 1000.0, 50.0, 50.0, 50.0;
+  SECTION("a point mass: D = 2ζ·√(K·m) on every axis") {
+    const Eigen::Matrix<double, 6, 6> Lambda = 4.0 * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, 6, 6> D = damping_from_inertia(stiffness, Lambda, 0.7);
+    const Vector6 expected = 2.0 * 0.7 * (4.0 * stiffness).cwiseSqrt();
+    CHECK((D - Eigen::Matrix<double, 6, 6>(expected.asDiagonal())).norm() < 1e-9 * D.norm());
+  }
+  SECTION("a coupled inertia (the Panda's at a test posture)") {
+    Isometry3d T;
+    Jacobian J;
+    tcp_pose_and_jacobian(test_posture(), default_F_T_G(), T, J);
+    const Matrix7 M = test_mass();
+    const Eigen::Matrix<double, 6, 6> Lambda = (J * M.llt().solve(J.transpose())).inverse();
+    REQUIRE(Lambda.diagonal().maxCoeff() / Lambda.diagonal().minCoeff() > 10.0);  // coupled
+    for (const double zeta : {0.3, 0.7, 1.0}) {
+      INFO("zeta " << zeta);
+      const Eigen::Matrix<double, 6, 6> D = damping_from_inertia(stiffness, Lambda, zeta);
+      CHECK((D - D.transpose()).norm() < 1e-9 * D.norm());
+      const Eigen::VectorXcd poles = closed_loop_poles(stiffness, Lambda, D);
+      for (int i = 0; i < poles.size(); ++i) {
+        // ζ of a pole pair: −Re/|λ| (a double real pole of ζ = 1 splits by ~√ε).
+        CHECK(poles(i).real() < 0.0);
+        CHECK(-poles(i).real() / std::abs(poles(i)) ==
+              Approx(zeta).margin(zeta == 1.0 ? 1e-4 : 1e-9));
+      }
+    }
+    // The diagonal dampings 2·√K, designed for a unit mass, leave some mode underdamped.
+    const Vector6 unit = 2.0 * stiffness.cwiseSqrt();
+    const Eigen::VectorXcd fixed =
+        closed_loop_poles(stiffness, Lambda, Eigen::Matrix<double, 6, 6>(unit.asDiagonal()));
+    double least = 1.0;
+    for (int i = 0; i < fixed.size(); ++i)
+      least = std::min(least, -fixed(i).real() / std::abs(fixed(i)));
+    CHECK(least < 0.5);
+  }
+}
+
+TEST_CASE("the law uses the designed damping only with M and a damping ratio",
+          "[panda][controller]") {
+  // At rest on the desired pose, moving with J·q̇ ≠ ẋ_d: F = −D·(J·q̇ − ẋ_d) (+ Λ·a_d = 0).
+  ImpedanceGains g;
+  g.nullspace_stiffness = 0.0;
+  g.nullspace_damping = 0.0;
+  g.regularisation = 1e-12;
+  g.damping_ratio = 0.8;
+  ImpedanceController ctl(g);
+  const Joints q = test_posture();
+  const auto d = sample_at(tcp_pose(q, default_F_T_G()));
+  const Joints dq = Joints(0.1, -0.2, 0.05, 0.3, -0.1, 0.2, 0.4);
+  const Matrix7 M = test_mass();
+  ImpedanceOutput out;
+  ctl.step(q, dq, d, q, Joints::Zero(), &M, out);
+  const Jacobian& J = ctl.jacobian();
+  const Eigen::Matrix<double, 6, 6> Lambda = (J * M.llt().solve(J.transpose())).inverse();
+  Vector6 stiffness;
+  stiffness << Eigen::Vector3d::Constant(g.translational_stiffness),
+      Eigen::Vector3d::Constant(g.rotational_stiffness);
+  const Vector6 expected = -damping_from_inertia(stiffness, Lambda, 0.8) * (J * dq);
+  CHECK((out.wrench - expected).norm() < 1e-6 * expected.norm());
+  // Without M: the diagonal dampings.
+  ctl.step(q, dq, d, q, Joints::Zero(), nullptr, out);
+  Vector6 diagonal;
+  diagonal << Eigen::Vector3d::Constant(g.translational_damping),
+      Eigen::Vector3d::Constant(g.rotational_damping);
+  CHECK((out.wrench + diagonal.cwiseProduct(J * dq)).norm() < 1e-9);
+}
+
 TEST_CASE("torques are clipped to the Panda's limits", "[panda][controller]") {
   ImpedanceController ctl;
   const Joints q = test_posture();
@@ -200,11 +284,20 @@ TEST_CASE("invalid gains are refused with the field", "[panda][controller]") {
   e = error_of([&] { ImpedanceController c(ImpedanceGains{}, bad); });
   REQUIRE(e);
   CHECK(e->field() == "F_T_G");
+  g = ImpedanceGains{};
+  g.damping_ratio = -0.5;
+  e = error_of([&] { validate(g); });
+  REQUIRE(e);
+  CHECK(e->field() == "gains.damping_ratio");
+  CHECK_THAT(e->reason(), Contains("finite number >= 0"));
   CHECK_NOTHROW(validate(ImpedanceGains::libfranka_example()));
 }
 
 TEST_CASE("one control step and one checked command allocate nothing", "[panda][no_alloc]") {
   ImpedanceController ctl;
+  ImpedanceGains designed;
+  designed.damping_ratio = 1.0;
+  ImpedanceController ctl_designed(designed);
   const Joints q = test_posture();
   const Isometry3d T = tcp_pose(q, default_F_T_G());
   auto d = sample_at(T);
@@ -218,6 +311,7 @@ TEST_CASE("one control step and one checked command allocate nothing", "[panda][
     for (int k = 0; k < 10; ++k) {
       ctl.step(q, dq, d, q, c, &M, out);
       ctl.step(q, dq, d, q, c, nullptr, out);
+      ctl_designed.step(q, dq, d, q, c, &M, out);
       check.command(d.pose);
       check.joints(q);
     }

@@ -7,7 +7,9 @@
 ///
 /// e = (p − p_d; −R·vec(q⁻¹·q_d)) (libfranka's orientation error), ẋ_d = (v_d; ω_d) and
 /// a_d = (a_d; ω̇_d) from the sample, Λ = (J·M⁻¹·Jᵀ)⁻¹ only when the mass matrix M is given
-/// (else no acceleration feed-forward), c the Coriolis torques (C·q̇). Gravity is not part of τ:
+/// (else no acceleration feed-forward), c the Coriolis torques (C·q̇). D is diagonal (the
+/// gains' dampings) or, with M and `damping_ratio` ζ > 0, designed from Λ so that every mode
+/// of Λ·ë + D·ė + K·e = 0 has the ratio ζ (docs/panda.md §4). Gravity is not part of τ:
 /// the robot (and the sim) compensates it. The null-space projector is the pseudo-inverse one
 /// of franka_ros's cartesian_impedance_example_controller, N = I − Jᵀ·(J·Jᵀ + λ·I)⁻¹·J: a
 /// torque through N makes no Cartesian force (Jᵀ)⁺·τ (up to λ).
@@ -19,6 +21,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -36,6 +39,11 @@ using Matrix7 = Eigen::Matrix<double, 7, 7>;
 /// (examples_common.cpp), and stiff enough that the feed-forward tracking of a comfort-limited
 /// move stays within millimetres. Damping 2·√K (libfranka's example rule, critical for a unit
 /// mass). Null space: 10 Nm/rad toward the reference posture, 2·√10 Nm·s/rad.
+/// Whenever the mass matrix M is given, `damping_ratio` ζ > 0 (default 1: critical) replaces
+/// the two task-space dampings by the double diagonalisation of Albu-Schäffer et al. (ICRA
+/// 2003): with the generalised eigenproblem K·v = ω²·Λ·v (Vᵀ·Λ·V = I), D = Λ·V·diag(2ζω)·Vᵀ·Λ,
+/// critical for the arm's own Cartesian inertia Λ (tens of kg along a stretched arm, where
+/// 2·√K leaves a slow oscillation with ζ ≈ 0.3). The two dampings apply without M or with ζ = 0.
 struct ImpedanceGains {
   double translational_stiffness{1000.0};            ///< [N/m], every axis of R
   double rotational_stiffness{50.0};                 ///< [Nm/rad]
@@ -44,8 +52,9 @@ struct ImpedanceGains {
   double nullspace_stiffness{10.0};                  ///< [Nm/rad]
   double nullspace_damping{6.324555320336759};       ///< [Nm·s/rad] (2·√10)
   double regularisation{1e-6};  ///< λ in (J·Jᵀ + λ·I)⁻¹ and in Λ's inverse [m², 1/kg]
+  double damping_ratio{1.0};    ///< ζ of every task-space mode with M; 0: the dampings above
 
-  /// libfranka's example: 150 N/m, 10 Nm/rad, damping 2·√K, no null-space term.
+  /// libfranka's example: 150 N/m, 10 Nm/rad, damping 2·√K (ζ = 0), no null-space term.
   [[nodiscard]] static ImpedanceGains libfranka_example() {
     ImpedanceGains g;
     g.translational_stiffness = 150.0;
@@ -54,6 +63,7 @@ struct ImpedanceGains {
     g.rotational_damping = 2.0 * std::sqrt(10.0);
     g.nullspace_stiffness = 0.0;
     g.nullspace_damping = 0.0;
+    g.damping_ratio = 0.0;
     return g;
   }
 };
@@ -66,7 +76,8 @@ inline void validate(const ImpedanceGains& g) {
       {"translational_damping", g.translational_damping},
       {"rotational_damping", g.rotational_damping},
       {"nullspace_stiffness", g.nullspace_stiffness},
-      {"nullspace_damping", g.nullspace_damping}};
+      {"nullspace_damping", g.nullspace_damping},
+      {"damping_ratio", g.damping_ratio}};
   for (const auto& [name, v] : fields)
     if (!std::isfinite(v) || v < 0.0)
       throw Error(std::string("gains.") + name,
@@ -96,6 +107,19 @@ struct ImpedanceOutput {
   return -(R * e.vec());
 }
 
+/// The damping matrix that gives every mode of Λ·ë + D·ė + K·e = 0 (K = diag(stiffness)) the
+/// damping ratio ζ: D = Λ·V·diag(2ζω)·Vᵀ·Λ with K·v = ω²·Λ·v and Vᵀ·Λ·V = I (the double
+/// diagonalisation; Λ symmetric positive definite). Real-time: yes (fixed-size, no allocation).
+[[nodiscard]] inline Eigen::Matrix<double, 6, 6> damping_from_inertia(
+    const Vector6& stiffness, const Eigen::Matrix<double, 6, 6>& Lambda, double zeta) noexcept {
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix6> modes(
+      Matrix6(stiffness.asDiagonal()), Lambda, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
+  const Vector6 omega = modes.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  const Matrix6 LV = Lambda * modes.eigenvectors();
+  return LV * (2.0 * zeta * omega).asDiagonal() * LV.transpose();
+}
+
 /// One step of the law with everything given: the measured TCP pose R_T_G and Jacobian J
 /// (kinematics.hpp), q, q̇ [rad, rad/s], the desired sample, the null-space reference q_n
 /// [rad], the Coriolis torques c [Nm] and, optionally, the mass matrix M (nullptr: no
@@ -110,17 +134,29 @@ inline void impedance_step(const ImpedanceGains& g, const Isometry3d& R_T_G, con
   Vector6 xdot_d;
   xdot_d << d.velocity, d.angular_velocity;
   const Vector6 twist_error = J * dq - xdot_d;
-  out.wrench.head<3>() = -g.translational_stiffness * out.error.head<3>() -
-                         g.translational_damping * twist_error.head<3>();
-  out.wrench.tail<3>() =
-      -g.rotational_stiffness * out.error.tail<3>() - g.rotational_damping * twist_error.tail<3>();
+  Vector6 stiffness;
+  stiffness << Eigen::Vector3d::Constant(g.translational_stiffness),
+      Eigen::Vector3d::Constant(g.rotational_stiffness);
+  out.wrench = -stiffness.cwiseProduct(out.error);
+  bool designed_damping = false;
   if (mass != nullptr) {
     Vector6 a_d;
     a_d << d.acceleration, d.angular_acceleration;
     const Eigen::Matrix<double, 7, 6> MinvJt = mass->llt().solve(J.transpose());
     Eigen::Matrix<double, 6, 6> Linv = J * MinvJt;
     Linv.diagonal().array() += g.regularisation;
-    out.wrench += Linv.ldlt().solve(a_d);
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> Linv_ldlt(Linv);
+    out.wrench += Linv_ldlt.solve(a_d);
+    if (g.damping_ratio > 0.0) {
+      const Eigen::Matrix<double, 6, 6> Lambda =
+          Linv_ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+      out.wrench -= damping_from_inertia(stiffness, Lambda, g.damping_ratio) * twist_error;
+      designed_damping = true;
+    }
+  }
+  if (!designed_damping) {
+    out.wrench.head<3>() -= g.translational_damping * twist_error.head<3>();
+    out.wrench.tail<3>() -= g.rotational_damping * twist_error.tail<3>();
   }
   out.tau_task = J.transpose() * out.wrench;
   Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();

@@ -130,7 +130,9 @@ struct Scene {
 }
 
 /// `gains` (optional): the impedance law's gains (ImpedanceGains; defaults documented there).
-/// A stiffness given without its damping gets the critical damping 2·√K.
+/// A stiffness given without its damping gets the critical damping 2·√K. A translational or
+/// rotational damping given means damping_ratio 0 (those dampings are used); both together
+/// are refused.
 [[nodiscard]] inline ImpedanceGains read_gains(const json& request) {
   ImpedanceGains g;
   const json* m = find_member(request, "gains");
@@ -149,7 +151,7 @@ struct Scene {
        &g.rotational_damping},
       {"nullspace_stiffness", "nullspace_damping", &g.nullspace_stiffness, &g.nullspace_damping}};
   for (const auto& [key, value] : j.items()) {
-    bool known = key == "regularisation";
+    bool known = key == "regularisation" || key == "damping_ratio";
     for (const Pair& p : pairs) known = known || key == p.stiffness || key == p.damping;
     if (!known) throw Failure(member_path("gains", key.c_str()), "unknown gain");
   }
@@ -160,6 +162,14 @@ struct Scene {
     *p.d = cli::number_or(j, "gains", p.damping, *p.d);
   }
   g.regularisation = cli::number_or(j, "gains", "regularisation", g.regularisation);
+  const bool task_damping =
+      find_member(j, "translational_damping") || find_member(j, "rotational_damping");
+  if (task_damping && find_member(j, "damping_ratio"))
+    throw Failure("gains.damping_ratio",
+                  "cannot be combined with translational_damping or rotational_damping (the "
+                  "ratio designs both from the arm's inertia)");
+  g.damping_ratio =
+      cli::number_or(j, "gains", "damping_ratio", task_damping ? 0.0 : g.damping_ratio);
   validate(g);  // Error("gains.<name>", …)
   return g;
 }

@@ -67,6 +67,8 @@ inline constexpr double kOnlineMaxTimeS = 0.1;
       {"grasp_dwell_s", &p.grasp_dwell_s, 1.0, 0.0},
       {"grasp_force_n", &p.grasp_force_n, 1.0, 0.0},
       {"release_s", &p.release_s, 1.0, 0.0},
+      {"arrival_tolerance_m", &p.arrival_tolerance_m, 1.0, 0.0},
+      {"arrival_timeout_s", &p.arrival_timeout_s, 1.0, 0.0},
       {"max_joint_speed_deg_s", &p.max_joint_speed_rad_s, 1.0 / kDeg, L::kMaxJointSpeed * kDeg},
       {"rom_margin_deg", &p.rom_margin_rad, 1.0 / kDeg, L::kMaxRomMargin * kDeg}};
   for (const auto& [key, value] : s.items()) {
@@ -76,7 +78,8 @@ inline constexpr double kOnlineMaxTimeS = 0.1;
       throw Failure(member_path("session", key.c_str()),
                     "unknown member (expected hysteresis_position_m, hysteresis_angle_deg, "
                     "watchdog_s, abort_s, grasp_radius_m, grasp_dwell_s, grasp_force_n, "
-                    "release_s, max_joint_speed_deg_s, rom_margin_deg)");
+                    "release_s, arrival_tolerance_m, arrival_timeout_s, max_joint_speed_deg_s, "
+                    "rom_margin_deg)");
   }
   for (const Field& f : fields) {
     const json* v = find_member(s, f.name);

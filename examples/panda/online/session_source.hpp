@@ -175,6 +175,13 @@ class SessionSource final : public CommandSource {
       ev_.value = static_cast<double>(out_.counters.updates_skipped);
       log_->push_control(ev_);
     }
+    if (e & kEventArrivalTimeout) {
+      event("arrival_timeout");
+      ev_.has_value = true;
+      ev_.value_name = "position_error_m";
+      ev_.value = position_error(state.R_T_G, out_.target.grasp);
+      log_->push_control(ev_);
+    }
     if (e & kEventGraspDetected) {
       event("grasp");
       ev_.has_value = true;

@@ -104,6 +104,9 @@ class HandoverSession {
   void brake(double t, std::uint32_t& events) noexcept;
   void abort(double t, HoldReason why, std::uint32_t& events) noexcept;
   void advance(double t, const SessionInput& in, SessionOutput& out) noexcept;
+  /// The command is at the grasp pose: true once the measured TCP is within
+  /// arrival_tolerance_m of it, or arrival_timeout_s after the command arrived (an event).
+  bool robot_arrived(double t, const SessionInput& in, std::uint32_t& events) noexcept;
 
   SessionParameters params_;
   Isometry3d G_T_obj_{Isometry3d::Identity()};  // NOLINT(readability-identifier-naming): frames
@@ -272,7 +275,7 @@ inline void HandoverSession::advance(double t, const SessionInput& in,
         if (leg_ == Leg::ToApproach) {
           leg_ = Leg::ToGrasp;
           replan_to(t, pose_of(leg_goal()), ev);
-        } else {
+        } else if (robot_arrived(t, in, ev)) {
           state_ = SessionState::Present;
           dwell_start_s_ = kNaN;
         }
@@ -316,6 +319,16 @@ inline void HandoverSession::advance(double t, const SessionInput& in,
   }
   resume_ = false;
   target_changed_ = false;
+}
+
+inline bool HandoverSession::robot_arrived(double t, const SessionInput& in,
+                                           std::uint32_t& events) noexcept {
+  const double error = (in.R_T_G.translation() - leg_goal().translation()).norm();
+  if (error <= params_.arrival_tolerance_m) return true;
+  if (t - traj_t0_ - traj_.duration() < params_.arrival_timeout_s) return false;
+  ++counters_.arrival_timeouts;
+  events |= kEventArrivalTimeout;
+  return true;
 }
 
 inline void HandoverSession::step(const SessionInput& in, SessionOutput& out) noexcept {

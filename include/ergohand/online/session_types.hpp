@@ -35,6 +35,8 @@ struct SessionParameters {
   double grasp_dwell_s{0.5};           ///< [s] … for this long: release
   double grasp_force_n{5.0};           ///< [N] or an external force above this: release
   double release_s{1.0};               ///< [s] the gripper opens for this long before the retreat
+  double arrival_tolerance_m{0.0005};  ///< [m] present once the measured TCP is this near …
+  double arrival_timeout_s{2.0};       ///< [s] … or this long after the command arrived
   double max_joint_speed_rad_s{15.0};  ///< [rad/s] faster joint jumps are implausible
   double rom_margin_rad{20.0 * kPi<double> / 180.0};  ///< [rad] beyond the ROM by more: refused
   /// Cartesian limits of every commanded motion, the watchdog's stop included.
@@ -52,6 +54,8 @@ struct SessionLimits {
   static constexpr double kMaxDwell = 10.0;                        ///< [s]
   static constexpr double kMaxForce = 100.0;                       ///< [N]
   static constexpr double kMaxRelease = 10.0;                      ///< [s]
+  static constexpr double kMaxArrivalTolerance = 0.05;             ///< [m]
+  static constexpr double kMaxArrivalTimeout = 10.0;               ///< [s]
   static constexpr double kMaxJointSpeed = 100.0;                  ///< [rad/s]
   static constexpr double kMaxRomMargin = 3.14159265358979323846;  ///< [rad]
 };
@@ -78,6 +82,8 @@ struct SessionLimits {
       {"grasp_dwell_s", p.grasp_dwell_s, 0.0, L::kMaxDwell, false},
       {"grasp_force_n", p.grasp_force_n, 0.0, L::kMaxForce, true},
       {"release_s", p.release_s, 0.0, L::kMaxRelease, false},
+      {"arrival_tolerance_m", p.arrival_tolerance_m, 0.0, L::kMaxArrivalTolerance, true},
+      {"arrival_timeout_s", p.arrival_timeout_s, 0.0, L::kMaxArrivalTimeout, false},
       {"max_joint_speed_rad_s", p.max_joint_speed_rad_s, 0.0, L::kMaxJointSpeed, true},
       {"rom_margin_rad", p.rom_margin_rad, 0.0, L::kMaxRomMargin, false}};
   for (const Range& r : ranges) {
@@ -290,6 +296,8 @@ inline constexpr std::uint32_t kEventWatchdogCleared = 1u << 7;
 inline constexpr std::uint32_t kEventUpdatesSkipped = 1u << 8;
 /// dwell or force: release starts
 inline constexpr std::uint32_t kEventGraspDetected = 1u << 9;
+/// present began although the measured TCP was not within arrival_tolerance_m
+inline constexpr std::uint32_t kEventArrivalTimeout = 1u << 10;
 
 /// Counts of the control thread, cumulative; `solver` is the newest update's.
 struct SessionCounters {
@@ -303,6 +311,7 @@ struct SessionCounters {
   std::uint64_t replans{0};                    ///< plans and replans that succeeded
   std::uint64_t replan_failures{0};            ///< replans refused by the planner
   std::uint64_t stream_gaps{0};                ///< watchdog trips
+  std::uint64_t arrival_timeouts{0};           ///< kEventArrivalTimeout cycles
   std::uint64_t overruns{0};                   ///< HandoverSession::count_overrun() calls
   double max_gap_s{0};  ///< [s] longest time between consecutive valid samples (or to now)
 };
