@@ -176,6 +176,7 @@ if(ERGOHAND_BUILD_EXAMPLES)
   add_executable(test_cli_panda test_cli_panda.cpp)
   target_link_libraries(test_cli_panda PRIVATE ergohand_test_main ergohand::ergohand
                                                nlohmann_json::nlohmann_json)
+  target_include_directories(test_cli_panda PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # read_gains
   target_compile_definitions(
     test_cli_panda
     PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_panda>"

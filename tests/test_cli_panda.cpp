@@ -8,6 +8,7 @@
 #include <ergohand/types.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/cli_runner.hpp"
+#include "panda/json.hpp"  // read_gains: one reader tested directly
 
 #include <arpa/inet.h>
 #include <catch2/catch.hpp>
@@ -458,6 +459,20 @@ TEST_CASE("handover: a bad request is exit 2 naming the field", "[panda][cli][ha
   r = handover_request();
   r["solver"] = {{"max_evaluations", 0.5}};
   require_error(run_handover(r), "solver.max_evaluations", "must be an integer");
+}
+
+TEST_CASE("gains: the designed damping unless a task-space damping is given",
+          "[panda][cli][move]") {
+  using panda::app::read_gains;
+  CHECK(read_gains(json::object()).damping_ratio == 1.0);
+  CHECK(read_gains({{"gains", {{"translational_stiffness", 400}}}}).damping_ratio == 1.0);
+  CHECK(read_gains({{"gains", {{"damping_ratio", 0.7}}}}).damping_ratio == 0.7);
+  // A damping given is the diagonal law's: ζ = 0, that damping and the other's 2·√K.
+  const panda::ImpedanceGains g = read_gains({{"gains", {{"translational_damping", 50}}}});
+  CHECK(g.damping_ratio == 0.0);
+  CHECK(g.translational_damping == 50.0);
+  CHECK(g.rotational_damping == Approx(2.0 * std::sqrt(50.0)));
+  CHECK(read_gains({{"gains", {{"rotational_damping", 3}}}}).damping_ratio == 0.0);
 }
 
 TEST_CASE("handover: bad session parameters are exit 2 naming the field",
