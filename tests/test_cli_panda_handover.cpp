@@ -506,6 +506,11 @@ TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve
   setup.backend = backend;
   setup.schedule.rate_hz = rate;
   setup.schedule.duration_s = 20.0;
+  // This scenario's stream has no gap, and the check below says no watchdog tripped. The
+  // 2-core VM the tests run on sometimes stalls for 100-120 ms under load (the samples then
+  // arrive in a burst; docs/online.md §5), which would trip the default 100 ms watchdog:
+  // scenario 3 tests the watchdog, this one allows 0.3 s.
+  setup.request["session"]["watchdog_s"] = 0.3;
   const OfflineTarget expected = offline_target(setup.request, standing_q());
   REQUIRE(expected.status == "optimal");
   const SessionRun r = run_session(setup);
