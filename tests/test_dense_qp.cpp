@@ -119,3 +119,64 @@ TEST_CASE("a bound-constrained QP matches the clamped minimiser", "[dense_qp]") 
   REQUIRE(qp.solve(G, g, A, b, 0, x, u) == Qp::Result::Optimal);
   CHECK((x - t.cwiseMax(-1.0).cwiseMin(1.0)).cwiseAbs().maxCoeff() <= 1e-14);
 }
+
+namespace {
+
+/// The QP q with the box lower ≤ x ≤ upper appended to A as unit rows (the form before
+/// simple bounds), for comparison with the simple-bound overload.
+RandomQp with_box_rows(const RandomQp& q, const Vector& lower, const Vector& upper) {
+  RandomQp r = q;
+  const int m = static_cast<int>(q.A.rows());
+  r.A.resize(m + 2 * kN, kN);
+  r.b.resize(m + 2 * kN);
+  r.A.topRows(m) = q.A;
+  r.b.head(m) = q.b;
+  r.A.bottomRows(2 * kN).setZero();
+  for (int j = 0; j < kN; ++j) {
+    r.A(m + j, j) = 1.0;
+    r.b(m + j) = lower(j);
+    r.A(m + kN + j, j) = -1.0;
+    r.b(m + kN + j) = -upper(j);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("simple bounds give the solution and multipliers of the same bounds as unit rows",
+          "[dense_qp]") {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> width(0.05, 2.0);
+  Qp qp, rows_qp;
+  int with_active_bound = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const int me = k % 3, mi = k % 15;  // ≤ 16 rows and the 16 bounds: ≤ kMax
+    const RandomQp q = random_qp(rng, me, mi);
+    // A box around a point that satisfies the rows (random_qp's x0 is not exposed: take the
+    // rows' own least-violated point, the solution without bounds).
+    Vector x_free;
+    Qp::Values u_free;
+    REQUIRE(qp.solve(q.G, q.g, q.A, q.b, q.equalities, x_free, u_free) == Qp::Result::Optimal);
+    Vector lower, upper;
+    for (int j = 0; j < kN; ++j) {
+      // Half of the boxes cut the free solution off on one side.
+      const double shift = k % 2 == 0 ? 0.0 : width(rng);
+      lower(j) = x_free(j) - width(rng) + shift;
+      upper(j) = lower(j) + 3.0;
+    }
+    const RandomQp box = with_box_rows(q, lower, upper);
+    Vector x_rows, x_bounds;
+    Qp::Values u_rows, u_bounds;
+    const auto r_rows = rows_qp.solve(box.G, box.g, box.A, box.b, box.equalities, x_rows, u_rows);
+    const auto r_bounds =
+        qp.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_bounds, u_bounds);
+    REQUIRE(r_bounds == r_rows);
+    if (r_rows != Qp::Result::Optimal) continue;
+    REQUIRE(u_bounds.size() == u_rows.size());
+    const double scale = 1.0 + q.g.cwiseAbs().maxCoeff();
+    CHECK((x_bounds - x_rows).cwiseAbs().maxCoeff() <= 1e-12 * scale);
+    CHECK((u_bounds - u_rows).cwiseAbs().maxCoeff() <= 1e-10 * scale * (1.0 + u_rows.norm()));
+    if ((u_bounds.tail(2 * kN).array() > 0.0).any()) ++with_active_bound;
+  }
+  CHECK(with_active_bound > 500);  // the bounds really bind
+}

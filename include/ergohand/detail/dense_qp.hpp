@@ -39,43 +39,93 @@ class DenseQp {
   /// @param[out] x minimiser; @param[out] multipliers one per row (≥ 0 for inequalities)
   Result solve(const Matrix& G, const Vector& g, const Rows& A, const Values& b, int num_equalities,
                Vector& x, Values& multipliers) noexcept {
+    return run(G, g, A, b, num_equalities, nullptr, nullptr, x, multipliers);
+  }
+
+  /// The same with simple bounds lower ≤ x ≤ upper besides the rows of A (−∞/+∞ for none).
+  /// They are constraints m…m+N−1 (x_j ≥ lower_j) and m+N…m+2N−1 (x_j ≤ upper_j), m =
+  /// A.rows(), in `multipliers` too; as unit rows they cost a coefficient, not a dot product.
+  /// A.rows() + 2N ≤ MaxConstraints.
+  Result solve(const Matrix& G, const Vector& g, const Rows& A, const Values& b, int num_equalities,
+               const Vector& lower, const Vector& upper, Vector& x, Values& multipliers) noexcept {
+    return run(G, g, A, b, num_equalities, &lower, &upper, x, multipliers);
+  }
+
+  /// Warm start: the next solve first adds, among the constraints that were active at the end
+  /// of the last one, those still violated, in the order they became active, and only then
+  /// the most violated of all. Any violated constraint is a valid choice in the dual method, so
+  /// the solution is the same (to rounding); a good hint saves scans and drops. Off by default.
+  void set_warm_start(bool on) noexcept { warm_start_ = on; }
+
+  /// Number of constraints added or dropped by the last solve (for tests of the warm start).
+  [[nodiscard]] int last_changes() const noexcept { return changes_; }
+
+ private:
+  Result run(const Matrix& G, const Vector& g, const Rows& A, const Values& b, int num_equalities,
+             const Vector* lower, const Vector* upper, Vector& x, Values& multipliers) noexcept {
     const int m = static_cast<int>(A.rows());
+    const int total = lower != nullptr ? m + 2 * N : m;
     ERGOHAND_ASSERT(b.size() == A.rows(), "DenseQp::solve: one bound per constraint row");
     ERGOHAND_ASSERT(num_equalities >= 0 && num_equalities <= m,
                     "DenseQp::solve: num_equalities outside [0, rows]");
-    multipliers.setZero(m);
+    ERGOHAND_ASSERT(total <= MaxConstraints, "DenseQp::solve: more constraints than capacity");
+    A_ = &A;
+    b_ = &b;
+    lower_ = lower;
+    upper_ = upper;
+    m_ = m;
+    // The hint: the last solve's active set, before it is overwritten.
+    int hint_count = 0;
+    if (warm_start_) {
+      hint_count = active_count_;
+      for (int k = 0; k < hint_count; ++k) hint_[k] = active_[k];
+    }
+    changes_ = 0;
+    multipliers.setZero(total);
+    for (int i = 0; i < total; ++i) active_flag_[i] = false;
     // J = L⁻ᵀ with G = L Lᵀ, so that J Jᵀ = G⁻¹; the unconstrained minimum is −J Jᵀ g.
+    active_count_ = 0;
     if (!inverse_cholesky_transpose(G)) return Result::NotConvex;
     x = -(J_.lazyProduct(J_.transpose().lazyProduct(g))).eval();
-    active_count_ = 0;
     const double scale = 1.0 + g.cwiseAbs().maxCoeff();
     for (int i = 0; i < m; ++i) {  // violations are compared per unit normal
-      // Bound rows are exact unit vectors: no square root and division for them.
+      // Unit rows: no square root and division for them.
       const double squared = A.row(i).squaredNorm();
+      squared_norm_(i) = squared;
       inverse_norm_(i) = squared == 1.0 || !(squared > 0.0) ? 1.0 : 1.0 / std::sqrt(squared);
     }
 
     for (int i = 0; i < num_equalities; ++i) {
-      const Vector n = A.row(i).transpose();
-      step_direction(n);
-      const double zn = z_.dot(n);
-      if (!(std::abs(zn) > kDependent * n.squaredNorm())) return Result::Infeasible;
-      const double t = (b(i) - n.dot(x)) / zn;
+      normal_direction(i);
+      step_direction();
+      const double zn = z_.dot(A.row(i).transpose());
+      if (!(std::abs(zn) > kDependent * squared_norm_(i))) return Result::Infeasible;
+      const double t = -slack(i, x) / zn;
       x += t * z_;
       u_.head(active_count_) -= t * r_.head(active_count_);
       if (!add(i, t)) return Result::Infeasible;
     }
 
+    int hint_next = 0;
     for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-      // The most violated inequality (scaled by its normal's length).
       int p = -1;
-      double worst = -kTolerance * scale;
-      for (int i = num_equalities; i < m; ++i) {
-        if (is_active(i)) continue;
-        const double s = (A.row(i).dot(x) - b(i)) * inverse_norm_(i);
-        if (s < worst) {
-          worst = s;
+      // First the hint's constraints that are still violated, then the most violated one
+      // (scaled by its normal's length).
+      const double threshold = -kTolerance * scale;
+      while (p < 0 && hint_next < hint_count) {
+        const int i = hint_[hint_next++];
+        if (i >= num_equalities && i < total && !active_flag_[i] && scaled_slack(i, x) < threshold)
           p = i;
+      }
+      if (p < 0) {
+        double worst = threshold;
+        for (int i = num_equalities; i < total; ++i) {
+          if (active_flag_[i]) continue;
+          const double s = scaled_slack(i, x);
+          if (s < worst) {
+            worst = s;
+            p = i;
+          }
         }
       }
       if (p < 0) {
@@ -83,10 +133,11 @@ class DenseQp {
         return Result::Optimal;
       }
       double u_p = 0.0;
-      const Vector n = A.row(p).transpose();
+      const double n_squared = p < m ? squared_norm_(p) : 1.0;
       for (;; ++iteration) {
         if (iteration >= kMaxIterations) return Result::IterationLimit;
-        step_direction(n);
+        normal_direction(p);
+        step_direction();
         // Partial (dual) step: the first active inequality whose multiplier reaches 0.
         double t1 = kInf;
         int leave = -1;
@@ -99,10 +150,9 @@ class DenseQp {
           }
         }
         // Full (primal) step: constraint p becomes satisfied.
-        const double zn = z_.dot(n);
-        const double t2 = z_.squaredNorm() > kDependent * n.squaredNorm() && zn > 0.0
-                              ? (b(p) - n.dot(x)) / zn
-                              : kInf;
+        const double zn = normal_dot(p, z_);
+        const double t2 =
+            z_.squaredNorm() > kDependent * n_squared && zn > 0.0 ? -slack(p, x) / zn : kInf;
         const double t = std::min(t1, t2);
         if (t == kInf) return Result::Infeasible;
         if (t2 < kInf) x += t * z_;
@@ -118,22 +168,46 @@ class DenseQp {
     return Result::IterationLimit;
   }
 
- private:
   static constexpr int kMaxIterations = 8 * MaxConstraints;
   static constexpr double kTolerance = 1e-12;
   static constexpr double kDependent = 1e-24;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
-  [[nodiscard]] bool is_active(int i) const noexcept {
-    for (int k = 0; k < active_count_; ++k)
-      if (active_[k] == i) return true;
-    return false;
+  /// n_i · v for constraint i (a row of A, or ±e_j for a bound).
+  [[nodiscard]] double normal_dot(int i, const Vector& v) const noexcept {
+    if (i < m_) return A_->row(i).dot(v.transpose());
+    const int j = (i - m_) % N;
+    return i - m_ < N ? v(j) : -v(j);
+  }
+
+  /// n_i · x − b_i: ≥ 0 when constraint i holds (bounds: x_j − lower_j, upper_j − x_j).
+  [[nodiscard]] double slack(int i, const Vector& x) const noexcept {
+    if (i < m_) return A_->row(i).dot(x.transpose()) - (*b_)(i);
+    const int j = (i - m_) % N;
+    return i - m_ < N ? x(j) - (*lower_)(j) : (*upper_)(j)-x(j);
+  }
+
+  [[nodiscard]] double scaled_slack(int i, const Vector& x) const noexcept {
+    return i < m_ ? slack(i, x) * inverse_norm_(i) : slack(i, x);
+  }
+
+  /// d = Jᵀ n_i (for a bound, ± row j of J).
+  void normal_direction(int i) noexcept {
+    if (i < m_) {
+      d_ = J_.transpose().lazyProduct(A_->row(i).transpose());
+      return;
+    }
+    const int j = (i - m_) % N;
+    if (i - m_ < N) {
+      d_ = J_.row(j).transpose();
+    } else {
+      d_ = -J_.row(j).transpose();
+    }
   }
 
   /// z = primal direction in the null space of the active normals, r = change of their
-  /// multipliers per unit step, both for the constraint with normal n.
-  void step_direction(const Vector& n) noexcept {
-    d_ = J_.transpose().lazyProduct(n);
+  /// multipliers per unit step, both for the constraint whose d = Jᵀ n normal_direction set.
+  void step_direction() noexcept {
     const int q = active_count_;
     z_.setZero();
     for (int j = q; j < N; ++j) z_ += d_(j) * J_.col(j);
@@ -191,6 +265,8 @@ class DenseQp {
       return false;  // linearly dependent on the active set
     R_.col(q).head(q + 1) = d_.head(q + 1);
     active_[q] = i;
+    active_flag_[i] = true;
+    ++changes_;
     u_(q) = u;
     ++active_count_;
     return true;
@@ -199,6 +275,8 @@ class DenseQp {
   /// Drops active constraint number k and restores R's triangular form.
   void drop(int k) noexcept {
     const int q = active_count_;
+    active_flag_[active_[k]] = false;
+    ++changes_;
     for (int j = k; j < q - 1; ++j) {
       active_[j] = active_[j + 1];
       u_(j) = u_(j + 1);
@@ -236,9 +314,17 @@ class DenseQp {
   Matrix J_{Matrix::Identity()};
   Matrix R_{Matrix::Zero()};
   Vector d_{Vector::Zero()}, z_{Vector::Zero()}, r_{Vector::Zero()}, u_{Vector::Zero()};
-  std::array<int, N> active_{};
-  Eigen::Matrix<double, MaxConstraints, 1> inverse_norm_{};
+  std::array<int, N> active_{}, hint_{};
+  std::array<bool, MaxConstraints> active_flag_{};
+  Eigen::Matrix<double, MaxConstraints, 1> inverse_norm_{}, squared_norm_{};
+  // The problem of the running solve (set by run(), valid only during it).
+  const Rows* A_{nullptr};
+  const Values* b_{nullptr};
+  const Vector *lower_{nullptr}, *upper_{nullptr};
+  int m_{0};
   int active_count_{0};
+  int changes_{0};
+  bool warm_start_{false};
 };
 
 }  // namespace ergohand::detail

@@ -51,6 +51,7 @@ class Sqp {
  public:
   using Vector = Eigen::Matrix<double, N, 1>;
   using Matrix = Eigen::Matrix<double, N, N>;
+  /// Constraints of the QP: the nonlinear rows and the 2N bounds.
   static constexpr int kMaxRows = MaxEqualities + MaxInequalities + 2 * N;
   using Qp = DenseQp<N, kMaxRows>;
 
@@ -74,10 +75,11 @@ class Sqp {
     int unrelaxable = 0, checkpoint = 0;
     double violation_checkpoint = std::numeric_limits<double>::infinity();
     for (;;) {
-      // The local QP in the step d: rows [equalities; inequalities; lower; upper bounds].
+      // The local QP in the step d: rows [equalities; inequalities], and the bounds
+      // lb − y ≤ d ≤ ub − y as simple bounds.
       const double f = p.value();
       const Vector g = p.gradient();
-      const int rows = me + mi + 2 * N;
+      const int rows = me + mi;
       A_.resize(rows, N);
       b_.resize(rows);
       for (int i = 0; i < me; ++i) {
@@ -88,16 +90,12 @@ class Sqp {
         A_.row(me + i) = -p.inequality_gradient(i).transpose();
         b_(me + i) = p.inequality(i);
       }
-      for (int j = 0; j < N; ++j) {
-        A_.row(me + mi + j) = Vector::Unit(j).transpose();
-        b_(me + mi + j) = lb(j) - y(j);
-        A_.row(me + mi + N + j) = -Vector::Unit(j).transpose();
-        b_(me + mi + N + j) = y(j) - ub(j);
-      }
+      d_lower_ = lb - y;
+      d_upper_ = ub - y;
       const double violation0 = violation(p);
       Vector d;
       tau_ = 0.0;
-      if (qp_.solve(B_, g, A_, b_, me, d, u_) != Qp::Result::Optimal &&
+      if (qp_.solve(B_, g, A_, b_, me, d_lower_, d_upper_, d, u_) != Qp::Result::Optimal &&
           !solve_elastic(g, me, mi, d))
         return SqpResult::QpInfeasible;
       // Early exits from starts that lead nowhere (a feasible start is never given up).
@@ -132,7 +130,7 @@ class Sqp {
       // The model's decrease of the merit along d (an elastic step removes 1 − τ of the
       // violation).
       const double slope = std::min(g.dot(d) - mu * (1.0 - tau_) * violation0, 0.0);
-      const Vector grad_lagrangian0 = lagrangian_gradient(p, g, me, mi);
+      const Vector grad_lagrangian0 = lagrangian_gradient_at_rows(g, me, mi);
 
       double alpha = 1.0;
       Vector y_new;
@@ -176,32 +174,29 @@ class Sqp {
   /// the violation as far as the model allows.
   bool solve_elastic(const Vector& g, int me, int mi, Vector& d) noexcept {
     constexpr double kRho = 1e6;
-    const int nonlinear = me + mi;
-    const int rows = static_cast<int>(A_.rows());
+    const int rows = me + mi;
     ElasticMatrix G = ElasticMatrix::Zero();
     G.template topLeftCorner<N, N>() = B_;
     G(N, N) = kRho * (1.0 + B_.diagonal().maxCoeff());
     ElasticVector ge = ElasticVector::Zero();
     ge.template head<N>() = g;
-    elastic_A_.resize(rows + 2, N + 1);
-    elastic_b_.resize(rows + 2);
-    elastic_A_.template leftCols<N>().topRows(rows) = A_;
+    elastic_A_.resize(rows, N + 1);
+    elastic_b_.resize(rows);
+    elastic_A_.template leftCols<N>() = A_;
+    elastic_b_ = b_;
     for (int i = 0; i < rows; ++i)  // satisfied inequalities are not tightened
-      elastic_A_(i, N) = i < me ? b_(i) : (i < nonlinear ? std::max(b_(i), 0.0) : 0.0);
-    elastic_b_.head(rows) = b_;
-    elastic_A_.row(rows).setZero();  // τ ≥ 0
-    elastic_A_(rows, N) = 1.0;
-    elastic_b_(rows) = 0.0;
-    elastic_A_.row(rows + 1).setZero();  // τ ≤ 1
-    elastic_A_(rows + 1, N) = -1.0;
-    elastic_b_(rows + 1) = -1.0;
+      elastic_A_(i, N) = i < me ? b_(i) : std::max(b_(i), 0.0);
+    // The bounds of d, and 0 ≤ τ ≤ 1.
+    ElasticVector lower, upper;
+    lower << d_lower_, 0.0;
+    upper << d_upper_, 1.0;
     ElasticVector x;
-    if (elastic_qp_.solve(G, ge, elastic_A_, elastic_b_, me, x, elastic_u_) !=
+    if (elastic_qp_.solve(G, ge, elastic_A_, elastic_b_, me, lower, upper, x, elastic_u_) !=
         ElasticQp::Result::Optimal)
       return false;
     d = x.template head<N>();
     tau_ = x(N);
-    u_ = elastic_u_.head(rows);
+    u_.head(rows) = elastic_u_.head(rows);  // the bounds' multipliers are not used
     return true;
   }
 
@@ -216,12 +211,24 @@ class Sqp {
 
   /// ∇f + Σ λ_h ∇h + Σ λ_c ∇c with the QP's multipliers (bounds are linear: left out, they
   /// cancel in the difference).
+  /// Rows with a zero multiplier (most inequalities) are skipped: they add exactly nothing.
   template <typename Problem>
   [[nodiscard]] Vector lagrangian_gradient(const Problem& p, const Vector& g, int me,
                                            int mi) const noexcept {
     Vector out = g;
-    for (int i = 0; i < me; ++i) out -= u_(i) * p.equality_gradient(i);
-    for (int i = 0; i < mi; ++i) out += u_(me + i) * p.inequality_gradient(i);
+    for (int i = 0; i < me; ++i)
+      if (u_(i) != 0.0) out -= u_(i) * p.equality_gradient(i);
+    for (int i = 0; i < mi; ++i)
+      if (u_(me + i) != 0.0) out += u_(me + i) * p.inequality_gradient(i);
+    return out;
+  }
+
+  /// The same at the QP's point, from the QP's rows (A_ holds ∇h and −∇c there): the same
+  /// values bit for bit, without evaluating the gradients again.
+  [[nodiscard]] Vector lagrangian_gradient_at_rows(const Vector& g, int me, int mi) const noexcept {
+    Vector out = g;
+    for (int i = 0; i < me + mi; ++i)
+      if (u_(i) != 0.0) out -= u_(i) * A_.row(i).transpose();
     return out;
   }
 
@@ -240,6 +247,7 @@ class Sqp {
   typename ElasticQp::Values elastic_b_{}, elastic_u_{};
   typename Qp::Rows A_{};
   typename Qp::Values b_{}, u_{};
+  Vector d_lower_{Vector::Zero()}, d_upper_{Vector::Zero()};  ///< bounds of the QP's step
 };
 
 }  // namespace ergohand::detail
