@@ -180,3 +180,45 @@ TEST_CASE("simple bounds give the solution and multipliers of the same bounds as
   }
   CHECK(with_active_bound > 500);  // the bounds really bind
 }
+
+TEST_CASE("a warm-started QP gives the cold solution and multipliers with fewer changes",
+          "[dense_qp]") {
+  // Pairs of nearby QPs, as consecutive SQP steps are: the second solved cold and warm (after
+  // the first), with the same result; the warm start saves added and dropped constraints.
+  std::mt19937 rng(29);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Qp warm, cold;
+  warm.set_warm_start(true);
+  long warm_changes = 0, cold_changes = 0;
+  int fewer = 0, more = 0, compared = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const int me = k % 2, mi = 4 + k % 12;
+    RandomQp q = random_qp(rng, me, mi);
+    const Vector lower = Vector::Constant(-1.5), upper = Vector::Constant(1.5);
+    Vector x;
+    Qp::Values u;
+    const auto first = warm.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x, u);
+    if (first != Qp::Result::Optimal) continue;
+    for (int i = 0; i < kN; ++i) q.g(i) += 0.05 * normal(rng);
+    for (int r = 0; r < me + mi; ++r) q.b(r) += 0.02 * normal(rng);
+    Vector x_warm, x_cold;
+    Qp::Values u_warm, u_cold;
+    const auto r_cold = cold.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_cold, u_cold);
+    const auto r_warm = warm.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_warm, u_warm);
+    REQUIRE(r_warm == r_cold);
+    if (r_cold != Qp::Result::Optimal) continue;
+    ++compared;
+    const double scale = 1.0 + q.g.cwiseAbs().maxCoeff();
+    CHECK((x_warm - x_cold).cwiseAbs().maxCoeff() <= 1e-10 * scale);
+    CHECK((u_warm - u_cold).cwiseAbs().maxCoeff() <= 1e-8 * scale * (1.0 + u_cold.norm()));
+    warm_changes += warm.last_changes();
+    cold_changes += cold.last_changes();
+    fewer += warm.last_changes() < cold.last_changes() ? 1 : 0;
+    more += warm.last_changes() > cold.last_changes() ? 1 : 0;
+  }
+  CHECK(compared > 1500);
+  CHECK(fewer > 100);
+  CHECK(warm_changes < cold_changes);
+  CAPTURE(warm_changes, cold_changes, fewer, more);
+  CHECK(more < fewer);
+}

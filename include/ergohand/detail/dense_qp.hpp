@@ -56,6 +56,8 @@ class DenseQp {
   /// the most violated of all. Any violated constraint is a valid choice in the dual method, so
   /// the solution is the same (to rounding); a good hint saves scans and drops. Off by default.
   void set_warm_start(bool on) noexcept { warm_start_ = on; }
+  /// Forgets the last active set: the next solve runs cold (as after construction).
+  void forget_active_set() noexcept { active_count_ = 0; }
 
   /// Number of constraints added or dropped by the last solve (for tests of the warm start).
   [[nodiscard]] int last_changes() const noexcept { return changes_; }

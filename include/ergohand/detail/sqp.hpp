@@ -57,7 +57,12 @@ class Sqp {
 
   /// B, the Hessian model of the Lagrangian; kept from one solve to the next.
   [[nodiscard]] const Matrix& hessian() const noexcept { return B_; }
-  void reset_hessian(const Matrix& B = Matrix::Identity()) noexcept { B_ = B; }
+  /// Also forgets the QP's last active set, so that a run after a reset does not depend on
+  /// the runs before it (the QPs within a run start from the active set of the one before).
+  void reset_hessian(const Matrix& B = Matrix::Identity()) noexcept {
+    B_ = B;
+    qp_.forget_active_set();
+  }
 
   /// Runs from y (clamped into the bounds); y is the last accepted iterate on return.
   template <typename Problem>
@@ -232,6 +237,14 @@ class Sqp {
     return out;
   }
 
+  /// The QP of each iteration starts from the active set of the one before (DenseQp's
+  /// warm start): consecutive steps of a run mostly keep their active constraints.
+  static Qp warm_qp() noexcept {
+    Qp qp;
+    qp.set_warm_start(true);
+    return qp;
+  }
+
   static constexpr int kStallWindow = 16;
   static constexpr double kStallRatio = 0.8;
 
@@ -241,7 +254,7 @@ class Sqp {
 
   Matrix B_{Matrix::Identity()};
   double tau_{0.0};  ///< relaxation of the last step (0: the plain QP)
-  Qp qp_{};
+  Qp qp_{warm_qp()};
   ElasticQp elastic_qp_{};
   typename ElasticQp::Rows elastic_A_{};
   typename ElasticQp::Values elastic_b_{}, elastic_u_{};
