@@ -254,14 +254,22 @@ class DenseQp {
   bool add(int i, double u) noexcept {
     const int q = active_count_;
     if (q >= N) return false;
-    // Rotate d[q:] onto d[q] and J's columns alike, so that J's first q+1 columns span the
-    // active normals.
-    for (int j = N - 1; j > q; --j) {
-      double c = 0, s = 0;
-      if (!givens(d_(j - 1), d_(j), c, s)) continue;
-      d_(j - 1) = c * d_(j - 1) + s * d_(j);
-      d_(j) = 0.0;
-      rotate_columns(j - 1, j, c, s);
+    // Reflect d[q:] onto d[q] and J's columns alike, so that J's first q+1 columns span the
+    // active normals: one Householder reflection H = I − β v vᵀ (one square root, and no
+    // chain of N − q dependent Givens rotations).
+    double tail = 0.0;
+    for (int j = q + 1; j < N; ++j) tail += d_(j) * d_(j);
+    if (tail > 0.0) {
+      const double dq = d_(q);
+      const double sigma = std::sqrt(dq * dq + tail);  // no overflow here (see givens)
+      const double alpha = dq > 0.0 ? -sigma : sigma;  // H d[q:] = α e_q
+      d_(q) -= alpha;                                  // d[q:] is now v
+      Vector w = Vector::Zero();                       // β J v, by columns
+      for (int j = q; j < N; ++j) w += d_(j) * J_.col(j);
+      w *= 1.0 / (sigma * (sigma + std::abs(dq)));  // β = 2 / vᵀv
+      for (int j = q; j < N; ++j) J_.col(j) -= d_(j) * w;
+      d_(q) = alpha;
+      for (int j = q + 1; j < N; ++j) d_(j) = 0.0;
     }
     if (!(std::abs(d_(q)) > 1e-12 * (1.0 + d_.head(q + 1).cwiseAbs().maxCoeff())))
       return false;  // linearly dependent on the active set
