@@ -163,7 +163,9 @@ class Sqp {
           const double theta = 0.8 * sBs / (sBs - sg);
           gamma = theta * gamma + (1.0 - theta) * Bs;
         }
-        B_ += gamma * gamma.transpose() / s.dot(gamma) - Bs * Bs.transpose() / sBs;
+        // Two divisions, not 2N² (B stays exactly symmetric: each term is (a_i a_j) · c).
+        const double inverse_sg = 1.0 / s.dot(gamma), inverse_sBs = 1.0 / sBs;
+        B_ += (gamma * gamma.transpose()) * inverse_sg - (Bs * Bs.transpose()) * inverse_sBs;
       }
       y = y_new;
       if (evaluations >= settings.max_evaluations) return SqpResult::MaxEvaluations;
