@@ -119,15 +119,19 @@ class DenseQp {
         if (i >= num_equalities && i < total && !active_flag_[i] && scaled_slack(i, x) < threshold)
           p = i;
       }
-      if (p < 0) {
+      if (p < 0) {  // rows, then lower and upper bounds (scaled_slack, unrolled by kind)
         double worst = threshold;
-        for (int i = num_equalities; i < total; ++i) {
-          if (active_flag_[i]) continue;
-          const double s = scaled_slack(i, x);
-          if (s < worst) {
+        const auto consider = [&](int i, double s) {
+          if (!active_flag_[i] && s < worst) {
             worst = s;
             p = i;
           }
+        };
+        for (int i = num_equalities; i < m; ++i)
+          consider(i, (A.row(i).dot(x.transpose()) - b(i)) * inverse_norm_(i));
+        if (lower != nullptr) {
+          for (int j = 0; j < N; ++j) consider(m + j, x(j) - (*lower)(j));
+          for (int j = 0; j < N; ++j) consider(m + N + j, (*upper)(j)-x(j));
         }
       }
       if (p < 0) {
