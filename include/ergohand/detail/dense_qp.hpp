@@ -234,8 +234,9 @@ class DenseQp {
       double diagonal = G(j, j);
       for (int k = 0; k < j; ++k) diagonal -= L(j, k) * L(j, k);
       if (!(diagonal > 0.0)) return false;
-      L(j, j) = std::sqrt(diagonal);
-      inverse_diagonal(j) = 1.0 / L(j, j);
+      // 1/√d = √d · (1/d): the square root and the division run side by side, not one
+      // after the other (this chain is the factorisation's latency). L(j, j) is not needed.
+      inverse_diagonal(j) = std::sqrt(diagonal) * (1.0 / diagonal);
       for (int i = j + 1; i < N; ++i) {
         double sum = G(i, j);
         for (int k = 0; k < j; ++k) sum -= L(i, k) * L(j, k);
