@@ -9,7 +9,9 @@
 /// Idnani (Math. Programming 27, 1983): start at the unconstrained minimum, add the most
 /// violated constraint, take primal and dual steps, drop constraints whose multiplier would
 /// turn negative. It needs no feasible start, and J = L⁻ᵀ Q and the upper-triangular R are
-/// updated by Givens rotations as constraints enter and leave. Fixed-size Eigen storage: no
+/// updated as constraints enter (one Householder reflection) and leave (Givens rotations).
+/// Simple bounds lower ≤ x ≤ upper are handled as unit constraints without rows, and a solve
+/// can start from the last one's active set (set_warm_start). Fixed-size Eigen storage: no
 /// allocation. Real-time: yes.
 #pragma once
 

@@ -164,8 +164,8 @@ class Sqp {
           gamma = theta * gamma + (1.0 - theta) * Bs;
         }
         // Two divisions, not 2N² (B stays exactly symmetric: each term is (a_i a_j) · c).
-        const double inverse_sg = 1.0 / s.dot(gamma), inverse_sBs = 1.0 / sBs;
-        B_ += (gamma * gamma.transpose()) * inverse_sg - (Bs * Bs.transpose()) * inverse_sBs;
+        const double inverse_sg = 1.0 / s.dot(gamma), inverse_sbs = 1.0 / sBs;
+        B_ += (gamma * gamma.transpose()) * inverse_sg - (Bs * Bs.transpose()) * inverse_sbs;
       }
       y = y_new;
       if (evaluations >= settings.max_evaluations) return SqpResult::MaxEvaluations;
