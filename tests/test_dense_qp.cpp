@@ -119,3 +119,106 @@ TEST_CASE("a bound-constrained QP matches the clamped minimiser", "[dense_qp]") 
   REQUIRE(qp.solve(G, g, A, b, 0, x, u) == Qp::Result::Optimal);
   CHECK((x - t.cwiseMax(-1.0).cwiseMin(1.0)).cwiseAbs().maxCoeff() <= 1e-14);
 }
+
+namespace {
+
+/// The QP q with the box lower ≤ x ≤ upper appended to A as unit rows (the form before
+/// simple bounds), for comparison with the simple-bound overload.
+RandomQp with_box_rows(const RandomQp& q, const Vector& lower, const Vector& upper) {
+  RandomQp r = q;
+  const int m = static_cast<int>(q.A.rows());
+  r.A.resize(m + 2 * kN, kN);
+  r.b.resize(m + 2 * kN);
+  r.A.topRows(m) = q.A;
+  r.b.head(m) = q.b;
+  r.A.bottomRows(2 * kN).setZero();
+  for (int j = 0; j < kN; ++j) {
+    r.A(m + j, j) = 1.0;
+    r.b(m + j) = lower(j);
+    r.A(m + kN + j, j) = -1.0;
+    r.b(m + kN + j) = -upper(j);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("simple bounds give the solution and multipliers of the same bounds as unit rows",
+          "[dense_qp]") {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> width(0.05, 2.0);
+  Qp qp, rows_qp;
+  int with_active_bound = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const int me = k % 3, mi = k % 15;  // ≤ 16 rows and the 16 bounds: ≤ kMax
+    const RandomQp q = random_qp(rng, me, mi);
+    // A box around a point that satisfies the rows (random_qp's x0 is not exposed: take the
+    // rows' own least-violated point, the solution without bounds).
+    Vector x_free;
+    Qp::Values u_free;
+    REQUIRE(qp.solve(q.G, q.g, q.A, q.b, q.equalities, x_free, u_free) == Qp::Result::Optimal);
+    Vector lower, upper;
+    for (int j = 0; j < kN; ++j) {
+      // Half of the boxes cut the free solution off on one side.
+      const double shift = k % 2 == 0 ? 0.0 : width(rng);
+      lower(j) = x_free(j) - width(rng) + shift;
+      upper(j) = lower(j) + 3.0;
+    }
+    const RandomQp box = with_box_rows(q, lower, upper);
+    Vector x_rows, x_bounds;
+    Qp::Values u_rows, u_bounds;
+    const auto r_rows = rows_qp.solve(box.G, box.g, box.A, box.b, box.equalities, x_rows, u_rows);
+    const auto r_bounds =
+        qp.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_bounds, u_bounds);
+    REQUIRE(r_bounds == r_rows);
+    if (r_rows != Qp::Result::Optimal) continue;
+    REQUIRE(u_bounds.size() == u_rows.size());
+    const double scale = 1.0 + q.g.cwiseAbs().maxCoeff();
+    CHECK((x_bounds - x_rows).cwiseAbs().maxCoeff() <= 1e-12 * scale);
+    CHECK((u_bounds - u_rows).cwiseAbs().maxCoeff() <= 1e-10 * scale * (1.0 + u_rows.norm()));
+    if ((u_bounds.tail(2 * kN).array() > 0.0).any()) ++with_active_bound;
+  }
+  CHECK(with_active_bound > 500);  // the bounds really bind
+}
+
+TEST_CASE("a warm-started QP gives the cold solution and multipliers with fewer changes",
+          "[dense_qp]") {
+  // Pairs of nearby QPs, as consecutive SQP steps are: the second solved cold and warm (after
+  // the first), with the same result; the warm start saves added and dropped constraints.
+  std::mt19937 rng(29);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Qp warm, cold;
+  warm.set_warm_start(true);
+  long warm_changes = 0, cold_changes = 0;
+  int fewer = 0, more = 0, compared = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const int me = k % 2, mi = 4 + k % 12;
+    RandomQp q = random_qp(rng, me, mi);
+    const Vector lower = Vector::Constant(-1.5), upper = Vector::Constant(1.5);
+    Vector x;
+    Qp::Values u;
+    const auto first = warm.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x, u);
+    if (first != Qp::Result::Optimal) continue;
+    for (int i = 0; i < kN; ++i) q.g(i) += 0.05 * normal(rng);
+    for (int r = 0; r < me + mi; ++r) q.b(r) += 0.02 * normal(rng);
+    Vector x_warm, x_cold;
+    Qp::Values u_warm, u_cold;
+    const auto r_cold = cold.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_cold, u_cold);
+    const auto r_warm = warm.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_warm, u_warm);
+    REQUIRE(r_warm == r_cold);
+    if (r_cold != Qp::Result::Optimal) continue;
+    ++compared;
+    const double scale = 1.0 + q.g.cwiseAbs().maxCoeff();
+    CHECK((x_warm - x_cold).cwiseAbs().maxCoeff() <= 1e-10 * scale);
+    CHECK((u_warm - u_cold).cwiseAbs().maxCoeff() <= 1e-8 * scale * (1.0 + u_cold.norm()));
+    warm_changes += warm.last_changes();
+    cold_changes += cold.last_changes();
+    fewer += warm.last_changes() < cold.last_changes() ? 1 : 0;
+    more += warm.last_changes() > cold.last_changes() ? 1 : 0;
+  }
+  CHECK(compared > 1500);
+  CHECK(fewer > 100);
+  CHECK(warm_changes < cold_changes);
+  CAPTURE(warm_changes, cold_changes, fewer, more);
+  CHECK(more < fewer);
+}
