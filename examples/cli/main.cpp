@@ -2,6 +2,7 @@
 // The `ergohand` command-line tool (docs/cli.md): one CLI11 subcommand per command, each
 // registered by its file in commands/; errors become one `error: <field>: <reason>` line and
 // the documented exit code.
+#include <ergohand/version.hpp>
 #include "commands/fk.hpp"
 #include "commands/listen.hpp"
 #include "commands/metrics.hpp"

@@ -12,7 +12,7 @@
 #include "cli/json/read.hpp"
 #include "cli/json/value.hpp"
 #include "cli/json/write.hpp"
-#include "controller.hpp"
+#include "impedance_gains.hpp"
 #include "kinematics.hpp"
 
 #include <cmath>

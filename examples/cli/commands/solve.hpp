@@ -4,6 +4,7 @@
 /// docs/optimisation.md §1).
 #pragma once
 
+#include <ergohand/optimizer.hpp>
 #include "../help.hpp"
 #include "../json/model.hpp"
 #include "../json/write.hpp"

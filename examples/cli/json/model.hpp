@@ -6,7 +6,13 @@
 /// paths by request_field().
 #pragma once
 
-#include <ergohand/ergohand.hpp>
+#include <ergohand/anthropometry.hpp>
+#include <ergohand/arm_model.hpp>
+#include <ergohand/impairment.hpp>
+#include <ergohand/range_of_motion.hpp>
+#include <ergohand/solution.hpp>
+#include <ergohand/task.hpp>
+#include <ergohand/types.hpp>
 #include "../failure.hpp"
 #include "fields.hpp"
 #include "pose.hpp"

@@ -4,7 +4,8 @@
 /// check that no answer carries a non-finite number.
 #pragma once
 
-#include <ergohand/ergohand.hpp>
+#include <ergohand/solution.hpp>
+#include <ergohand/types.hpp>
 #include "../failure.hpp"
 #include "value.hpp"
 

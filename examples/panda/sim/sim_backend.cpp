@@ -2,6 +2,8 @@
 // The sim backend's control loop (sim_backend.hpp; docs/panda.md §7).
 #include "sim_backend.hpp"
 
+#include "../controller.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -27,14 +29,14 @@ std::string first_plant_violation(long cycle, const char* what, int joint, doubl
 SimBackend::SimBackend(const SimOptions& options)
     : options_(checked(options)),
       sim_(options_.model, options_.compensate_object),
-      gripper_(sim_),
-      controller_(options_.gains, options_.model.F_T_G, JointLimits::panda(), true) {}
+      gripper_(sim_) {}
 
 RunSummary SimBackend::run(CommandSource& source, CycleLog* log) {
   const JointLimits lim = JointLimits::panda();
   const Isometry3d& F_T_G = options_.model.F_T_G;
   info_ = {};
   sim_.reset(options_.start_q);
+  ImpedanceController controller(options_.gains, F_T_G, lim, true);
 
   RobotState state;
   state.q = sim_.q();
@@ -87,8 +89,8 @@ RunSummary SimBackend::run(CommandSource& source, CycleLog* log) {
     if (!gripper_.holding()) info_.released = true;
 
     const Joints& q_n = cmd.has_q_d ? cmd.q_d : options_.start_q;
-    (void)controller_.step(state.q, state.dq, cmd.sample, q_n, dyn.coriolis,
-                           options_.feed_forward ? &dyn.mass : nullptr, out);
+    (void)controller.step(state.q, state.dq, cmd.sample, q_n, dyn.coriolis,
+                          options_.feed_forward ? &dyn.mass : nullptr, out);
     if (sim_.actuate(out.tau)) {
       if (info_.torque_saturations == 0 && plant_message.empty())
         plant_message = "cycle " + std::to_string(k) + ": a motor torque reached tau_max";

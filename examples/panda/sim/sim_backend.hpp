@@ -11,7 +11,7 @@
 #include <ergohand/trajectory_types.hpp>
 #include "../backend.hpp"
 #include "../command_check.hpp"
-#include "../controller.hpp"
+#include "../impedance_gains.hpp"
 #include "../kinematics.hpp"
 #include "panda_sim.hpp"
 
@@ -81,7 +81,6 @@ class SimBackend final : public Backend {
   SimOptions options_;
   PandaSim sim_;
   SimGripper gripper_;
-  ImpedanceController controller_;
   SimRunInfo info_;
 };
 
