@@ -152,7 +152,6 @@ if(ERGOHAND_BUILD_EXAMPLES)
     target_include_directories(test_panda_sim PRIVATE ${PROJECT_SOURCE_DIR}/examples/quickstart)
     target_link_libraries(test_panda_sim PRIVATE ergohand_test_main ergohand_panda_sim
                                                  ergohand::optimizer)
-    target_compile_options(test_panda_sim PRIVATE $<$<CONFIG:Debug>:-O1>)  # as ergohand_panda_sim
     catch_discover_tests(test_panda_sim TEST_PREFIX "test_panda_sim:" PROPERTIES LABELS panda)
   endif()
   # (panda franka tests)
@@ -301,8 +300,7 @@ if(ERGOHAND_TEST_PCH)
       test_study
       test_cli_study
       test_solver_tuning)
-  # Also not: the tests that define EIGEN_RUNTIME_NO_MALLOC before Eigen, and test_panda_sim
-  # (built at -O1 in Debug, unlike the precompiled header).
+  # Also not: the tests that define EIGEN_RUNTIME_NO_MALLOC before Eigen.
   list(REMOVE_ITEM ergohand_pch_users test_no_alloc ${ERGOHAND_XSENS_DATA_TESTS}
        test_panda_controller test_panda_kinematics)
   foreach(name IN LISTS ergohand_pch_users)

@@ -2,38 +2,51 @@
 # The Panda adapter (docs/panda.md): the Panda's kinematics and IK, the Cartesian impedance
 # law, the command-stream checks, the move planner and three backends behind one interface
 # (dry: kinematic; sim: MuJoCo 2.2.2; franka: libfranka 0.9.2, optional), and the executable
-# ergohand_panda. Header-only apart from the backends that link a simulator or libfranka.
+# ergohand_panda. Static libraries: the core (IK, impedance law, move planner) and the backends
+# that link a simulator or libfranka; the kinematics, checks and dry backend are header-only.
 
-# --- Kinematics, IK, controller, checks, motion, dry backend (header-only) -------------------
-add_library(ergohand_panda_core INTERFACE)
-target_include_directories(ergohand_panda_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ergohand_panda_core INTERFACE ergohand::ergohand)
-
-# A backend that links a simulator or libfranka: the static library <name> for the tests,
-# built with ergohand_dev_flags, and when ERGOHAND_SANITIZE_THREADS gives ergohand_panda other
-# sanitizers, a second one, <name>_threads, with those, for ergohand_panda (one process, one
-# set of sanitizers). ERGOHAND_PANDA_<name>_LIB names the one the program links.
-function(ergohand_panda_backend name vendor)
-  set(variants ${name} ergohand_dev_flags)
-  if(ERGOHAND_SANITIZE_THREADS)
-    list(APPEND variants ${name}_threads ergohand_threads_dev_flags)
-  endif()
+# Every library here is built once per set of sanitizers: <name> with ergohand_dev_flags, for
+# the tests, and when ERGOHAND_SANITIZE_THREADS gives ergohand_panda other sanitizers, a second
+# one, <name>_threads, with those, for ergohand_panda (one process, one set of sanitizers).
+# ergohand_panda_library(<name> <link> <sources>...) makes them; ERGOHAND_PANDA_<name>_LIB
+# names the one the program links.
+set(ergohand_panda_variants "-" ergohand_dev_flags)  # "-": no suffix
+if(ERGOHAND_SANITIZE_THREADS)
+  list(APPEND ergohand_panda_variants _threads ergohand_threads_dev_flags)
+endif()
+function(ergohand_panda_library name link)
+  set(variants ${ergohand_panda_variants})
   while(variants)
-    list(POP_FRONT variants lib flags)
-    add_library(${lib} STATIC ${ARGN})
-    target_link_libraries(${lib} PUBLIC ergohand_panda_core PRIVATE ${vendor} ${flags})
-    # The 1 kHz loop (Eigen, the impedance law) at -O0 runs slower than real time under the
-    # sanitizers; -O1 keeps them effective (docs/panda.md §7.4).
-    target_compile_options(${lib} PRIVATE $<$<CONFIG:Debug>:-O1>)
-    set(ERGOHAND_PANDA_${name}_LIB ${lib} PARENT_SCOPE)
+    list(POP_FRONT variants suffix flags)
+    if(suffix STREQUAL "-")
+      set(suffix "")
+    endif()
+    add_library(${name}${suffix} STATIC ${ARGN})
+    target_link_libraries(${name}${suffix} PRIVATE ${flags})
+    if(name STREQUAL "ergohand_panda_core")
+      target_include_directories(${name}${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+      target_link_libraries(${name}${suffix} PUBLIC ergohand::ergohand)
+    else()
+      target_link_libraries(${name}${suffix} PUBLIC ergohand_panda_core${suffix} PRIVATE ${link})
+    endif()
+    # The 1 kHz loop (Eigen, the impedance law, the move's sampling) at -O0 runs slower than
+    # real time under the sanitizers; -O1 keeps them effective (docs/panda.md §7.4).
+    target_compile_options(${name}${suffix} PRIVATE $<$<CONFIG:Debug>:-O1>)
+    set(ERGOHAND_PANDA_${name}_LIB ${name}${suffix} PARENT_SCOPE)
   endwhile()
 endfunction()
+
+# --- Kinematics, IK, controller, checks, motion, dry backend ---------------------------------
+# The IK, the impedance law and the move planner are compiled once here (their Eigen code
+# costs 10-40 s of compilation in every unit that would include it; docs/performance.md, "CI
+# build time"); the kinematics, the checks and the dry backend are header-only.
+ergohand_panda_library(ergohand_panda_core "" controller.cpp ik.cpp motion.cpp)
 
 # --- sim: MuJoCo 2.2.2 (Debian libmujoco-dev + libqhull-dev) ---------------------------------
 # (sim section)
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
-  ergohand_panda_backend(ergohand_panda_sim mujoco::mujoco sim/panda_sim.cpp sim/sim_backend.cpp)
+  ergohand_panda_library(ergohand_panda_sim mujoco::mujoco sim/panda_sim.cpp sim/sim_backend.cpp)
 else()
   message(STATUS "ergohand: MuJoCo not found (libmujoco-dev, libqhull-dev): the sim backend and its tests are skipped")
 endif()
@@ -44,7 +57,7 @@ endif()
 # EXACT. scripts/install-libfranka.sh installs it; pass -DCMAKE_PREFIX_PATH=<its prefix>.
 find_package(Franka 0.9.2 EXACT QUIET)
 if(Franka_FOUND)
-  ergohand_panda_backend(ergohand_panda_franka Franka::Franka franka/franka_backend.cpp)
+  ergohand_panda_library(ergohand_panda_franka Franka::Franka franka/franka_backend.cpp)
   message(STATUS "ergohand: the franka backend is built against libfranka ${Franka_VERSION} (${Franka_DIR})")
 else()
   message(STATUS "ergohand: libfranka 0.9.2 not found: the franka backend and its tests are skipped (scripts/install-libfranka.sh, then -DCMAKE_PREFIX_PATH=<prefix>)")
@@ -58,7 +71,7 @@ find_package(CLI11 2 REQUIRED CONFIG)
 add_executable(ergohand_panda main.cpp commands/handover.cpp)
 # examples/ on the include path: the JSON readers, the error line and the I/O of examples/cli.
 target_include_directories(ergohand_panda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ergohand_panda PRIVATE ergohand_panda_core ergohand::optimizer
+target_link_libraries(ergohand_panda PRIVATE ${ERGOHAND_PANDA_ergohand_panda_core_LIB} ergohand::optimizer
                                              nlohmann_json::nlohmann_json CLI11::CLI11
                                              ergohand_xsens ergohand_threads_dev_flags)
 # The tests run this program's moves and online sessions in real time; at -O0 under the

@@ -20,9 +20,7 @@
 #include "impedance_gains.hpp"
 #include "kinematics.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -44,73 +42,23 @@ struct ImpedanceOutput {
 /// libfranka's orientation error: −R·vec(q⁻¹·q_d), with q_d's sign chosen nearest to q.
 /// Small errors: −½ of the rotation vector from the measured to the desired orientation, in R.
 /// Real-time: yes.
-[[nodiscard]] inline Eigen::Vector3d orientation_error(const Eigen::Matrix3d& R,
-                                                       const Eigen::Quaterniond& q_d) noexcept {
-  Eigen::Quaterniond q(R);
-  if (q_d.coeffs().dot(q.coeffs()) < 0.0) q.coeffs() = -q.coeffs();
-  const Eigen::Quaterniond e = q.inverse() * q_d;
-  return -(R * e.vec());
-}
+[[nodiscard]] Eigen::Vector3d orientation_error(const Eigen::Matrix3d& R,
+                                                const Eigen::Quaterniond& q_d) noexcept;
 
 /// The damping matrix that gives every mode of Λ·ë + D·ė + K·e = 0 (K = diag(stiffness)) the
 /// damping ratio ζ: D = Λ·V·diag(2ζω)·Vᵀ·Λ with K·v = ω²·Λ·v and Vᵀ·Λ·V = I (the double
 /// diagonalisation; Λ symmetric positive definite). Real-time: yes (fixed-size, no allocation).
-[[nodiscard]] inline Eigen::Matrix<double, 6, 6> damping_from_inertia(
-    const Vector6& stiffness, const Eigen::Matrix<double, 6, 6>& Lambda, double zeta) noexcept {
-  using Matrix6 = Eigen::Matrix<double, 6, 6>;
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix6> modes(
-      Matrix6(stiffness.asDiagonal()), Lambda, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
-  const Vector6 omega = modes.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-  const Matrix6 LV = Lambda * modes.eigenvectors();
-  return LV * (2.0 * zeta * omega).asDiagonal() * LV.transpose();
-}
+[[nodiscard]] Eigen::Matrix<double, 6, 6> damping_from_inertia(
+    const Vector6& stiffness, const Eigen::Matrix<double, 6, 6>& Lambda, double zeta) noexcept;
 
 /// One step of the law with everything given: the measured TCP pose R_T_G and Jacobian J
 /// (kinematics.hpp), q, q̇ [rad, rad/s], the desired sample, the null-space reference q_n
 /// [rad], the Coriolis torques c [Nm] and, optionally, the mass matrix M (nullptr: no
 /// acceleration feed-forward). Real-time: yes (noexcept, no allocation).
-inline void impedance_step(const ImpedanceGains& g, const Isometry3d& R_T_G, const Jacobian& J,
-                           const Joints& q, const Joints& dq, const TrajectorySample<double>& d,
-                           const Joints& q_n, const Joints& coriolis, const Matrix7* mass,
-                           ImpedanceOutput& out) noexcept {
-  out.error.head<3>() = R_T_G.translation() - d.pose.topRightCorner<3, 1>();
-  Eigen::Quaterniond q_d(Eigen::Matrix3d(d.pose.topLeftCorner<3, 3>()));
-  out.error.tail<3>() = orientation_error(R_T_G.linear(), q_d);
-  Vector6 xdot_d;
-  xdot_d << d.velocity, d.angular_velocity;
-  const Vector6 twist_error = J * dq - xdot_d;
-  Vector6 stiffness;
-  stiffness << Eigen::Vector3d::Constant(g.translational_stiffness),
-      Eigen::Vector3d::Constant(g.rotational_stiffness);
-  out.wrench = -stiffness.cwiseProduct(out.error);
-  bool designed_damping = false;
-  if (mass != nullptr) {
-    Vector6 a_d;
-    a_d << d.acceleration, d.angular_acceleration;
-    const Eigen::Matrix<double, 7, 6> MinvJt = mass->llt().solve(J.transpose());
-    Eigen::Matrix<double, 6, 6> Linv = J * MinvJt;
-    Linv.diagonal().array() += g.regularisation;
-    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> Linv_ldlt(Linv);
-    out.wrench += Linv_ldlt.solve(a_d);
-    if (g.damping_ratio > 0.0) {
-      const Eigen::Matrix<double, 6, 6> Lambda =
-          Linv_ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
-      out.wrench -= damping_from_inertia(stiffness, Lambda, g.damping_ratio) * twist_error;
-      designed_damping = true;
-    }
-  }
-  if (!designed_damping) {
-    out.wrench.head<3>() -= g.translational_damping * twist_error.head<3>();
-    out.wrench.tail<3>() -= g.rotational_damping * twist_error.tail<3>();
-  }
-  out.tau_task = J.transpose() * out.wrench;
-  Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
-  JJt.diagonal().array() += g.regularisation;
-  const Joints tau0 = g.nullspace_stiffness * (q_n - q) - g.nullspace_damping * dq;
-  const Vector6 y = JJt.ldlt().solve(J * tau0);
-  out.tau_nullspace = tau0 - J.transpose() * y;
-  out.tau = out.tau_task + out.tau_nullspace + coriolis;
-}
+void impedance_step(const ImpedanceGains& g, const Isometry3d& R_T_G, const Jacobian& J,
+                    const Joints& q, const Joints& dq, const TrajectorySample<double>& d,
+                    const Joints& q_n, const Joints& coriolis, const Matrix7* mass,
+                    ImpedanceOutput& out) noexcept;
 
 /// The law with the Panda's kinematics: FK and Jacobian of G from q and F_T_G. Torques are
 /// clipped to ±tau_max when `saturate` (the sim's actuators are limited the same way).
