@@ -152,6 +152,10 @@ if(ERGOHAND_BUILD_EXAMPLES)
     target_include_directories(test_panda_sim PRIVATE ${PROJECT_SOURCE_DIR}/examples/quickstart)
     target_link_libraries(test_panda_sim PRIVATE ergohand_test_main ergohand_panda_sim
                                                  ergohand::optimizer)
+    # -O1 in Debug: the linker keeps this unit's copies of the inline kinematics and Eigen code
+    # that the -O1 libraries share with it; at -O0 the six simulated handovers take 63 s
+    # instead of 9 s under the sanitizers, for 22 s less compilation.
+    target_compile_options(test_panda_sim PRIVATE $<$<CONFIG:Debug>:-O1>)
     catch_discover_tests(test_panda_sim TEST_PREFIX "test_panda_sim:" PROPERTIES LABELS panda)
   endif()
   # (panda franka tests)
