@@ -304,7 +304,8 @@ if(ERGOHAND_TEST_PCH)
       test_study
       test_cli_study
       test_solver_tuning)
-  # Also not: the tests that define EIGEN_RUNTIME_NO_MALLOC before Eigen.
+  # Also not: the tests that define EIGEN_RUNTIME_NO_MALLOC before Eigen, and test_panda_sim
+  # (built at -O1 in Debug, unlike the precompiled header).
   list(REMOVE_ITEM ergohand_pch_users test_no_alloc ${ERGOHAND_XSENS_DATA_TESTS}
        test_panda_controller test_panda_kinematics)
   foreach(name IN LISTS ergohand_pch_users)

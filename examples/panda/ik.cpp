@@ -5,8 +5,11 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <iomanip>
+#include <limits>
 #include <sstream>
+#include <string>
 
 namespace ergohand::panda {
 

@@ -12,10 +12,8 @@
 
 #include "kinematics.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <string_view>
 

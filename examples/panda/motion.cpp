@@ -3,7 +3,16 @@
 // once in ergohand_panda_core.
 #include "motion.hpp"
 
+#include "command_check.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace ergohand::panda {
 

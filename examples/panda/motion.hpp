@@ -9,10 +9,10 @@
 /// it as a CommandSource.
 #pragma once
 
+#include <ergohand/detail/jerk_profile.hpp>
 #include <ergohand/trajectory.hpp>
 #include <ergohand/types.hpp>
 #include "backend.hpp"
-#include "command_check.hpp"
 #include "ik.hpp"
 #include "kinematics.hpp"
 #include "motion_legs.hpp"
@@ -20,9 +20,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file
-/// The pieces of the handover move (docs/panda.md §6; the planner is motion.hpp): its goal and
-/// options, the joint-space leg (a double-S profile in s from one posture to another, sampled
+/// The goal and options of the handover move (docs/panda.md §6; the planner is motion.hpp).
+/// Its legs, the joint-space one (a double-S profile in s from one posture to another, sampled
 /// as the TCP's pose, twist and acceleration) and the straight Cartesian lines (PoseTrajectory)
-/// with IK every millisecond by continuation, time-scaled to keep the joint rate limits.
+/// with IK every millisecond by continuation, time-scaled to keep the joint rate limits, are
+/// built in motion.cpp.
 #pragma once
 
-#include <ergohand/detail/jerk_profile.hpp>
-#include <ergohand/trajectory.hpp>
+#include <ergohand/trajectory_types.hpp>
 #include <ergohand/types.hpp>
 #include "backend.hpp"
 #include "ik.hpp"
@@ -16,13 +16,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <utility>
-#include <vector>
 
 namespace ergohand::panda {
 
