@@ -115,6 +115,29 @@ else()
   add_library(ergohand_threads_dev_flags ALIAS ergohand_dev_flags)
 endif()
 
+# HandoverOptimizer's members compiled once (src/optimizer.cpp) rather than in every unit
+# that solves: a target that links ergohand::optimizer_compiled sees the optimiser's
+# declarations only (ERGOHAND_SEPARATE_COMPILATION). The project's tests, programs and
+# benchmarks use it (about 10 CPU-s less per unit; docs/performance.md, "Separate
+# compilation"); add_subdirectory users may. Not installed: the package stays header-only.
+# -O1 in Debug, as the real-time paths that solve online are (examples/panda). The _threads
+# variant has ergohand_panda's sanitizers (ERGOHAND_SANITIZE_THREADS).
+if(TARGET ergohand_optimizer)
+  function(ergohand_optimizer_library name flags)
+    add_library(${name} STATIC src/optimizer.cpp)
+    target_link_libraries(${name} PUBLIC ergohand_optimizer PRIVATE ${flags})
+    target_compile_definitions(${name} PUBLIC ERGOHAND_SEPARATE_COMPILATION)
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Debug>:-O1>)
+  endfunction()
+  ergohand_optimizer_library(ergohand_optimizer_compiled ergohand_dev_flags)
+  add_library(ergohand::optimizer_compiled ALIAS ergohand_optimizer_compiled)
+  if(ERGOHAND_SANITIZE_THREADS)
+    ergohand_optimizer_library(ergohand_optimizer_compiled_threads ergohand_threads_dev_flags)
+  else()
+    add_library(ergohand_optimizer_compiled_threads ALIAS ergohand_optimizer_compiled)
+  endif()
+endif()
+
 if(ERGOHAND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -42,7 +42,7 @@ endforeach()
 target_sources(test_no_alloc PRIVATE test_no_alloc_fit.cpp test_no_alloc_motion.cpp)
 target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 # The optimiser's tests need NLopt: ergohand::optimizer; the others use the Eigen-only core.
-target_link_libraries(test_optimizer PRIVATE ergohand::optimizer)
+target_link_libraries(test_optimizer PRIVATE ergohand::optimizer_compiled)
 target_link_libraries(test_no_alloc PRIVATE ergohand::optimizer)
 # ERGOHAND_ASSERT's death tests: asserts on in every build type, in this executable only.
 add_executable(test_asserts test_asserts.cpp)
@@ -72,6 +72,12 @@ if(ERGOHAND_CHECK_HEADERS_ALONE)
     file(CONFIGURE OUTPUT ${tu} CONTENT "#include <${rel}>\n#include <${rel}>\n")
     list(APPEND ERGOHAND_HEADER_TUS ${tu})
   endforeach()
+  # optimizer.hpp also as a separately compiled optimiser's user sees it: the declarations
+  # alone, without NLopt's header (src/optimizer.cpp defines them).
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_alone/ergohand_optimizer_hpp_separate.cpp)
+  file(CONFIGURE OUTPUT ${tu}
+       CONTENT "#define ERGOHAND_SEPARATE_COMPILATION\n#include <ergohand/optimizer.hpp>\n#include <ergohand/optimizer.hpp>\n#ifdef NLOPT_H\n#error \"optimizer.hpp includes nlopt.h under ERGOHAND_SEPARATE_COMPILATION\"\n#endif\n")
+  list(APPEND ERGOHAND_HEADER_TUS ${tu})
   add_library(test_headers_alone OBJECT ${ERGOHAND_HEADER_TUS})
   target_link_libraries(test_headers_alone PRIVATE ergohand::optimizer ergohand::stats
                                                    ergohand_dev_flags)
@@ -110,7 +116,7 @@ if(ERGOHAND_BUILD_EXAMPLES)
   set(ERGOHAND_XSENS_DATA_TESTS test_cli_stream test_cli_mvnx test_xsens_mvnx)
   foreach(name IN LISTS ERGOHAND_CLI_TESTS)
     add_executable(${name} ${name}.cpp)
-    target_link_libraries(${name} PRIVATE ergohand_test_main ergohand::optimizer
+    target_link_libraries(${name} PRIVATE ergohand_test_main ergohand::optimizer_compiled
                                           nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_cli>")
     add_dependencies(${name} ergohand_cli)
@@ -151,7 +157,7 @@ if(ERGOHAND_BUILD_EXAMPLES)
     add_executable(test_panda_sim test_panda_sim.cpp)
     target_include_directories(test_panda_sim PRIVATE ${PROJECT_SOURCE_DIR}/examples/quickstart)
     target_link_libraries(test_panda_sim PRIVATE ergohand_test_main ergohand_panda_sim
-                                                 ergohand::optimizer)
+                                                 ergohand::optimizer_compiled)
     # -O1 in Debug: the linker keeps this unit's copies of the inline kinematics and Eigen code
     # that the -O1 libraries share with it; at -O0 the six simulated handovers take 63 s
     # instead of 9 s under the sanitizers, for 22 s less compilation.
@@ -195,7 +201,8 @@ endif()
 # (online O1)
 # The online handover session (docs/online.md §1-§3); the paper's scenario from the quickstart.
 add_executable(test_handover_session test_handover_session.cpp)
-target_link_libraries(test_handover_session PRIVATE ergohand_test_main ergohand::optimizer)
+target_link_libraries(test_handover_session PRIVATE ergohand_test_main
+                                                    ergohand::optimizer_compiled)
 target_include_directories(test_handover_session PRIVATE ${PROJECT_SOURCE_DIR}/examples/quickstart)
 catch_discover_tests(test_handover_session TEST_PREFIX "test_handover_session:"
                      PROPERTIES LABELS "core;online")
@@ -256,11 +263,11 @@ endif()
 # (study tests)
 # The in-silico HP-versus-RP study (docs/study.md); `ergohand study` end to end.
 add_executable(test_study test_study.cpp)
-target_link_libraries(test_study PRIVATE ergohand_test_main ergohand::optimizer)
+target_link_libraries(test_study PRIVATE ergohand_test_main ergohand::optimizer_compiled)
 catch_discover_tests(test_study TEST_PREFIX "test_study:" PROPERTIES LABELS core)
 if(ERGOHAND_BUILD_EXAMPLES)
   add_executable(test_cli_study test_cli_study.cpp)
-  target_link_libraries(test_cli_study PRIVATE ergohand_test_main ergohand::optimizer
+  target_link_libraries(test_cli_study PRIVATE ergohand_test_main ergohand::optimizer_compiled
                                                nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli_study PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_cli>"
                                                     ERGOHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,6 +16,12 @@
 #include <utility>
 #include <vector>
 
+// test_optimizer links ergohand::optimizer_compiled: HandoverOptimizer's members come from
+// src/optimizer.cpp, and this unit sees their declarations only, without NLopt's header.
+#if !defined(ERGOHAND_SEPARATE_COMPILATION) || defined(NLOPT_H)
+#error "test_optimizer must see the declarations of the separately compiled optimiser only"
+#endif
+
 using namespace ergohand;
 
 namespace {

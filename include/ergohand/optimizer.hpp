@@ -4,27 +4,30 @@
 /// (detail/sqp.hpp) and NLopt (detail/nlopt_backend.hpp), with the library's own feasibility
 /// check after every run (docs/optimisation.md §1–§2). Needs NLopt: link
 /// ergohand::optimizer. The vocabulary (Status, SolverOptions, Solution) is in solution.hpp.
+///
+/// Header-only by default: the strategy (detail/optimizer_engine.hpp) is included at the end.
+/// A project that defines ERGOHAND_SEPARATE_COMPILATION in every translation unit sees the
+/// declarations only and compiles the members once, in src/optimizer.cpp (CMake, from the
+/// source tree: ergohand::optimizer_compiled); docs/performance.md, "Separate compilation".
 #pragma once
 
-#include <ergohand/detail/assert.hpp>
-#include <ergohand/detail/local_run.hpp>
-#include <ergohand/detail/nlopt_backend.hpp>
-#include <ergohand/detail/sqp_view.hpp>
-#include <ergohand/detail/starts.hpp>
 #include <ergohand/problem.hpp>
 #include <ergohand/solution.hpp>
 #include <ergohand/types.hpp>
 
-#include <algorithm>
-#include <array>
-#include <chrono>
-#include <cstdint>
-#include <limits>
 #include <memory>
-#include <string>
-#include <utility>
+
+#if defined(ERGOHAND_SEPARATE_COMPILATION)
+#define ERGOHAND_OPTIMIZER_INLINE
+#else
+#define ERGOHAND_OPTIMIZER_INLINE inline
+#endif
 
 namespace ergohand {
+
+namespace detail {
+class OptimizerEngine;
+}  // namespace detail
 
 /// Solves HandoverProblems. Movable, not copyable: its solver state (NLopt's objects, whose
 /// callbacks point into it, and the SQP's kept Hessian) lives on the heap and moves with the
@@ -35,13 +38,12 @@ namespace ergohand {
 class HandoverOptimizer {
  public:
   /// @throws std::bad_alloc when NLopt cannot create its objects
-  explicit HandoverOptimizer(SolverOptions options = {})
-      : options_(options), state_(std::make_unique<State>()) {}
+  explicit HandoverOptimizer(SolverOptions options = {});
   HandoverOptimizer(const HandoverOptimizer&) = delete;
   HandoverOptimizer& operator=(const HandoverOptimizer&) = delete;
-  HandoverOptimizer(HandoverOptimizer&&) noexcept = default;
-  HandoverOptimizer& operator=(HandoverOptimizer&&) noexcept = default;
-  ~HandoverOptimizer() = default;
+  HandoverOptimizer(HandoverOptimizer&&) noexcept;
+  HandoverOptimizer& operator=(HandoverOptimizer&&) noexcept;
+  ~HandoverOptimizer();
 
   [[nodiscard]] const SolverOptions& options() const noexcept { return options_; }
   /// Takes effect at the next solve, which validates them.
@@ -53,317 +55,22 @@ class HandoverOptimizer {
   /// every start clamped into the impaired bounds; NLopt SLSQP from the starts where the SQP
   /// failed when none reached a feasible optimum; the best feasible optimum is kept.
   /// Invalid problems or options give Status::InvalidInput with Solution::validation set.
-  [[nodiscard]] Solution solve(const HandoverProblemd& problem) noexcept {
-    return solve_impl(problem, nullptr);
-  }
+  [[nodiscard]] Solution solve(const HandoverProblemd& problem) noexcept;
   /// Warm solve, started from `warm_start` (typically the previous q*) clamped into the
   /// impaired bounds. Real-time: no (bounded by SolverOptions::max_time_s, and NLopt, which
   /// allocates, runs when the SQP fails); run it off the 1 kHz loop.
   [[nodiscard]] Solution solve(const HandoverProblemd& problem,
-                               const JointVectord& warm_start) noexcept {
-    return solve_impl(problem, &warm_start);
-  }
+                               const JointVectord& warm_start) noexcept;
 
  private:
-  using Clock = detail::SolveContext::Clock;
-  using JointMatrix = Eigen::Matrix<double, kNumJoints, kNumJoints>;
-  using LocalRun = detail::LocalRun;
-  using LocalOutcome = detail::LocalOutcome;
-  using NloptMethod = detail::NloptMethod;
-  using SqpSolver = detail::Sqp<kNumJoints, 1, ProblemEvaluator<double>::kMaxInequalities>;
-  /// [rad] two converged SQP runs closer than this found the same optimum.
-  static constexpr double kSameOptimum = 1e-5;
-
-  /// Everything a solve mutates. Heap-held and never moved, because NLopt's callbacks and the
-  /// backend refer to it.
-  struct State {
-    detail::SolveContext ctx{};
-    detail::NloptBackend nlopt{ctx};
-    SqpSolver sqp{};
-    JointVectord sqp_scale{JointVectord::Ones()};  ///< the s that sqp's Hessian was built in
-    ConstraintSummary<double> summary{};
-  };
-
-  /// One solve's search: its inputs and the best run so far.
-  struct Search {
-    const HandoverProblemd& problem;
-    const JointVectord* warm;
-    int num_starts;
-    LocalRun best{};
-    JointMatrix best_hessian{JointMatrix::Identity()};  ///< the SQP's Hessian at `best`
-    std::uint32_t sqp_failed{0};  ///< bit i: the SQP failed from start i (i < 32)
-  };
-
-  Solution solve_impl(const HandoverProblemd& problem, const JointVectord* warm) noexcept {
-    const auto t0 = Clock::now();
-    Solution sol;
-    try {
-      if (Validation v = check_input(problem, warm); !v) {
-        sol.validation = std::move(v);
-        return finish_invalid(sol, t0);
-      }
-      if (!state_) state_ = std::make_unique<State>();  // a moved-from optimiser
-    } catch (...) {  // std::bad_alloc while building a message or the state
-      sol.status = Status::SolverFailure;
-      return sol;
-    }
-    if (!prepare(problem, warm, t0)) {
-      sol.status = Status::SolverFailure;
-      sol.validation = {"options", "NLopt rejected the problem set-up"};
-      return finish(sol, LocalRun{}, problem, t0);
-    }
-    // The problem is non-convex (kinematic branches give several local optima), so a cold
-    // solve searches from several starts; a warm solve trusts its start and falls back only
-    // when it finds nothing feasible (docs/optimisation.md §2, the table of stages).
-    Search s{problem, warm, warm ? 1 : std::max(1, options_.cold_starts)};
-    run_starts(s);
-    run_mirror_start(s);
-    retry_failed_starts(s);
-    if (options_.own_sqp && !warm) state_->sqp.reset_hessian(s.best_hessian);
-    continue_capped_run(s);
-    const bool cold_auglag = !warm && options_.cold_auglag && !budget_exhausted();
-    if (cold_auglag) auglag_then_polish(s);
-    run_fallbacks(s, cold_auglag);
-    sol.status = classify(s.best);
-    return finish(sol, s.best, problem, t0);
-  }
-
-  /// The problem, the warm start and the options, in that order.
-  [[nodiscard]] Validation check_input(const HandoverProblemd& problem,
-                                       const JointVectord* warm) const {
-    if (Validation v = validate(problem); !v) return v;
-    if (warm && !all_finite(*warm)) return {"warm_start", "must be finite"};
-    return validate(options_);
-  }
-
-  /// Binds the evaluator, sets the scaling y = s ⊙ q with s_i = √(∂²f/∂q_i²)
-  /// (docs/optimisation.md §2), resets the budgets and configures NLopt.
-  bool prepare(const HandoverProblemd& problem, const JointVectord* warm,
-               Clock::time_point t0) noexcept {
-    State& st = *state_;
-    detail::SolveContext& c = st.ctx;
-    c.eval.reset(problem);
-    const JointVectord& w = problem.impairment.w;
-    const JointVectord healthy = JointVectord::Ones() - w;
-    c.scale = (2.0 * (w.cwiseAbs2() + problem.terms.alpha * healthy.cwiseAbs2())).cwiseSqrt();
-    // The kept SQP Hessian lives in y: it is meaningless after a cold start or a new scaling.
-    if (!warm || c.scale != st.sqp_scale) st.sqp.reset_hessian();
-    st.sqp_scale = c.scale;
-    c.evaluations = 0;
-    c.attempts = 0;
-    c.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                          std::chrono::duration<double>(options_.max_time_s));
-    return st.nlopt.configure(options_);
-  }
-
-  // --- The stages of a solve ---------------------------------------------------------------
-
-  /// Stage 1: the SQP from each start (a warm solve: one, with the kept Hessian); with
-  /// own_sqp off, NLopt SLSQP instead.
-  void run_starts(Search& s) noexcept {
-    std::array<LocalRun, 2> first{};  // the SQP runs from q_m and q_n
-    for (int i = 0; i < s.num_starts && !budget_exhausted(); ++i) {
-      // The midpoint of q_m and q_n is skipped when both led to the same optimum: it lies in
-      // that basin too in practice (docs/optimisation.md §2).
-      if (i == 2 && succeeded(first[0]) && succeeded(first[1]) &&
-          (first[0].q - first[1].q).cwiseAbs().maxCoeff() <= kSameOptimum)
-        continue;
-      if (!options_.own_sqp) {
-        slsqp_from_start(s, i);
-        continue;
-      }
-      const LocalRun a = sqp_from(s, start(s, i), i == 0 ? SolvePath::Sqp : SolvePath::SqpRestart);
-      if (i < 2) first[static_cast<std::size_t>(i)] = a;
-      if (!succeeded(a)) s.sqp_failed |= i < 32 ? (1u << i) : 0u;
-    }
-  }
-
-  /// Stage 2 (cold solves): the SQP from the mirror branch of the best optimum.
-  void run_mirror_start(Search& s) noexcept {
-    if (options_.own_sqp && !s.warm && options_.mirror_start && succeeded(s.best) &&
-        !budget_exhausted())
-      sqp_from(s, detail::mirror_branch(s.problem, s.best.q), SolvePath::SqpRestart);
-  }
-
-  /// Stage 3: NLopt SLSQP from the starts where the SQP failed, while no start reached a
-  /// feasible optimum (starts after the 32nd are not retried).
-  void retry_failed_starts(Search& s) noexcept {
-    for (int i = 0; i < s.num_starts && !succeeded(s.best) && !budget_exhausted(); ++i)
-      if (i < 32 && (s.sqp_failed & (1u << i)) != 0u) slsqp_from_start(s, i);
-  }
-
-  /// A feasible point where a run stopped on its per-attempt cap: NLopt SLSQP continues.
-  void continue_capped_run(Search& s) noexcept {
-    if (is_feasible(s.best) && !s.best.converged() && !budget_exhausted())
-      consider(s, run_nlopt(NloptMethod::Slsqp, s.best.q, s.best.path));
-  }
-
-  /// Stage 4: AUGLAG + LBFGS from start 0, polished by SLSQP.
-  void auglag_then_polish(Search& s) noexcept {
-    const LocalRun a = run_nlopt(NloptMethod::Auglag, start(s, 0), SolvePath::Auglag);
-    consider(s, a);
-    if (!budget_exhausted()) consider(s, run_nlopt(NloptMethod::Slsqp, a.q, SolvePath::Auglag));
-  }
-
-  /// Stages 4–5 when nothing feasible converged: AUGLAG (unless it ran already), then SLSQP
-  /// from further starts.
-  void run_fallbacks(Search& s, bool auglag_ran) noexcept {
-    if (succeeded(s.best) || !options_.fallbacks) return;
-    if (!auglag_ran && !budget_exhausted()) auglag_then_polish(s);
-    for (int r = 0; r < options_.restarts && !succeeded(s.best) && !budget_exhausted(); ++r)
-      consider(s,
-               run_nlopt(NloptMethod::Slsqp, start(s, s.num_starts + r), SolvePath::SlsqpRestart));
-  }
-
-  /// The Status of a solve whose best run is `best`.
-  [[nodiscard]] Status classify(const LocalRun& best) const noexcept {
-    const detail::SolveContext& c = state_->ctx;
-    if (is_feasible(best)) {
-      if (best.converged()) return Status::Optimal;
-      if (c.time_left() <= 0.0 || best.outcome == LocalOutcome::MaxTime) return Status::MaxTime;
-      if (c.evaluations >= options_.max_evaluations || best.outcome == LocalOutcome::MaxEvaluations)
-        return Status::MaxEvaluations;
-      return Status::SolverFailure;
-    }
-    if (c.time_left() <= 0.0) return Status::MaxTime;
-    if (c.evaluations >= options_.max_evaluations) return Status::MaxEvaluations;
-    return Status::Infeasible;
-  }
-
-  // --- Ranking -----------------------------------------------------------------------------
-
-  void consider(Search& s, const LocalRun& a) const noexcept {
-    if (better(a, s.best)) s.best = a;
-  }
-  [[nodiscard]] bool succeeded(const LocalRun& a) const noexcept {
-    return is_feasible(a) && a.converged();
-  }
-  /// Feasible beats infeasible; among feasible, converged beats stopped early (a run cut by
-  /// its evaluation cap may sit a hair outside the optimum's constraints with a lower
-  /// objective), then the lower objective; among infeasible, the smaller violation.
-  [[nodiscard]] bool better(const LocalRun& a, const LocalRun& b) const noexcept {
-    const bool fa = is_feasible(a), fb = is_feasible(b);
-    if (fa != fb) return fa;
-    if (!fa) return a.violation < b.violation;
-    if (a.converged() != b.converged()) return a.converged();
-    return a.objective < b.objective;
-  }
-  [[nodiscard]] bool is_feasible(const LocalRun& a) const noexcept {
-    return a.violation <= options_.feasibility_tolerance;
-  }
-  [[nodiscard]] bool budget_exhausted() const noexcept {
-    return state_->ctx.time_left() <= 0.0 || state_->ctx.evaluations >= options_.max_evaluations;
-  }
-
-  /// Start i of the search (detail/starts.hpp).
-  [[nodiscard]] JointVectord start(const Search& s, int i) const noexcept {
-    return detail::start_point(s.problem, s.warm, state_->ctx.eval.bounds(), i);
-  }
-
-  // --- Local runs --------------------------------------------------------------------------
-
-  /// A run from `start` (clamped) with no budget left ends there, with the reason.
-  [[nodiscard]] bool out_of_budget(LocalRun& a, int evaluations_left) noexcept {
-    const double left = state_->ctx.time_left();
-    if (left > 0.0 && evaluations_left > 0) return false;
-    a.outcome = left <= 0.0 ? LocalOutcome::MaxTime : LocalOutcome::MaxEvaluations;
-    score(a);
-    return true;
-  }
-
-  LocalRun run_nlopt(NloptMethod method, const JointVectord& start, SolvePath path) noexcept {
-    detail::SolveContext& c = state_->ctx;
-    LocalRun a;
-    a.path = path;
-    a.q = c.clamp(start);
-    const int evals_left =
-        std::min(options_.max_evaluations - c.evaluations, options_.max_evaluations_per_attempt);
-    if (out_of_budget(a, evals_left)) return a;
-    ++c.attempts;
-    a.outcome = state_->nlopt.run(method, a.q, evals_left, c.time_left());
-    score(a);
-    return a;
-  }
-
-  void slsqp_from_start(Search& s, int i) noexcept {
-    consider(s, run_nlopt(NloptMethod::Slsqp, start(s, i),
-                          i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
-  }
-
-  /// The SQP from q0 (a cold solve: with B = I), ranked; the Hessian of the best is kept.
-  LocalRun sqp_from(Search& s, const JointVectord& q0, SolvePath path) noexcept {
-    if (!s.warm) state_->sqp.reset_hessian();
-    LocalRun a = run_sqp(q0, path);
-    if (better(a, s.best)) s.best_hessian = state_->sqp.hessian();
-    consider(s, a);
-    return a;
-  }
-
-  LocalRun run_sqp(const JointVectord& start, SolvePath path) noexcept {
-    State& st = *state_;
-    detail::SolveContext& c = st.ctx;
-    LocalRun a;
-    a.path = path;
-    a.q = c.clamp(start);
-    detail::SqpSettings settings;
-    settings.xtol_rel = options_.xtol_rel;
-    settings.constraint_tolerance = options_.constraint_tolerance;
-    settings.max_evaluations =
-        std::min({options_.max_evaluations - c.evaluations, options_.max_evaluations_per_attempt,
-                  path == SolvePath::SqpRestart ? options_.max_evaluations_per_restart
-                                                : options_.max_evaluations_per_attempt});
-    if (out_of_budget(a, settings.max_evaluations)) return a;
-    ++c.attempts;
-    JointVectord y = a.q.cwiseProduct(c.scale);
-    const JointVectord lower = c.eval.bounds().lower.cwiseProduct(c.scale);
-    const JointVectord upper = c.eval.bounds().upper.cwiseProduct(c.scale);
-    detail::SqpView view{c};
-    int evaluations = 0;
-    const detail::SqpResult r = st.sqp.solve(view, y, lower, upper, settings, evaluations);
-    a.q = c.clamp(c.unscaled(y.data()));
-    a.outcome = detail::sqp_outcome(r, c.time_left() <= 0.0);
-    // A failed run leaves no trustworthy curvature for the next solve.
-    if (r != detail::SqpResult::Converged) st.sqp.reset_hessian();
-    score(a);
-    return a;
-  }
-
-  /// The library's own verdict on a posture (NLopt 2.7.1's success codes are not trusted).
-  void score(LocalRun& a) noexcept {
-    State& st = *state_;
-    st.ctx.eval.summarize(a.q, st.summary);
-    a.violation = st.summary.max_violation;
-    a.objective = st.ctx.eval.objective_value();
-    if (!std::isfinite(a.objective)) a.violation = std::numeric_limits<double>::infinity();
-  }
-
-  Solution& finish(Solution& sol, const LocalRun& best, const HandoverProblemd& p,
-                   Clock::time_point t0) noexcept {
-    detail::SolveContext& c = state_->ctx;
-    sol.path = best.path;
-    sol.q = best.q;
-    c.eval.summarize(best.q, sol.constraints);
-    sol.max_violation = sol.constraints.max_violation;
-    sol.objective = c.eval.objective_value();
-    sol.psi = compensation_cost(p.impairment, best.q, p.terms.q_nominal);
-    sol.psi_measured = compensation_cost(p.impairment, p.terms.q_measured, p.terms.q_nominal);
-    sol.object_position = c.eval.object_position();
-    sol.elbow_position = c.eval.elbow_position();
-    sol.hand_pose = hand_pose(c.eval.frames());
-    sol.evaluations = c.evaluations;
-    sol.attempts = c.attempts;
-    sol.solve_time_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    return sol;
-  }
-
-  static Solution& finish_invalid(Solution& sol, Clock::time_point t0) noexcept {
-    sol.status = Status::InvalidInput;
-    sol.solve_time_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    return sol;
-  }
+  Solution solve_impl(const HandoverProblemd& problem, const JointVectord* warm) noexcept;
 
   SolverOptions options_;
-  std::unique_ptr<State> state_;
+  std::unique_ptr<detail::OptimizerEngine> engine_;  ///< null only when moved from
 };
 
 }  // namespace ergohand
+
+#if !defined(ERGOHAND_SEPARATE_COMPILATION)
+#include <ergohand/detail/optimizer_engine.hpp>
+#endif
