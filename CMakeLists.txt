@@ -115,25 +115,44 @@ else()
   add_library(ergohand_threads_dev_flags ALIAS ergohand_dev_flags)
 endif()
 
-# HandoverOptimizer's members compiled once (src/optimizer.cpp) rather than in every unit
-# that solves: a target that links ergohand::optimizer_compiled sees the optimiser's
-# declarations only (ERGOHAND_SEPARATE_COMPILATION). The project's tests, programs and
-# benchmarks use it (about 10 CPU-s less per unit; docs/performance.md, "Separate
-# compilation"); add_subdirectory users may. Not installed: the package stays header-only.
-# -O1 in Debug, as the real-time paths that solve online are (examples/panda). The _threads
-# variant has ergohand_panda's sanitizers (ERGOHAND_SANITIZE_THREADS).
+# Separate compilation (docs/performance.md, "Separate compilation"): a target that links
+# ergohand::compiled sees ERGOHAND_SEPARATE_COMPILATION, under which fit_posture<double> and
+# compute_motion_metrics<double> are instantiated once (src/posture_fit.cpp,
+# src/motion_metrics.cpp); one that links ergohand::optimizer_compiled also sees only the
+# declarations of HandoverOptimizer's members, compiled in src/optimizer.cpp. The project's
+# tests, programs and benchmarks use them (5-12 CPU-s less per unit that solves, fits or
+# scores); add_subdirectory users may. Not installed: the package stays header-only. -O1 in
+# Debug, as the real-time paths that use them are (examples/panda). Each has a _threads
+# variant with ergohand_panda's sanitizers (ERGOHAND_SANITIZE_THREADS).
+function(ergohand_compiled_library name flags public)
+  add_library(${name} STATIC ${ARGN})
+  target_link_libraries(${name} PUBLIC ${public} PRIVATE ${flags})
+  target_compile_definitions(${name} PUBLIC ERGOHAND_SEPARATE_COMPILATION)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Debug>:-O1>)
+endfunction()
+set(ergohand_compiled_variants "-" ergohand_dev_flags)  # "-": no suffix
+if(ERGOHAND_SANITIZE_THREADS)
+  list(APPEND ergohand_compiled_variants _threads ergohand_threads_dev_flags)
+endif()
+while(ergohand_compiled_variants)
+  list(POP_FRONT ergohand_compiled_variants suffix flags)
+  if(suffix STREQUAL "-")
+    set(suffix "")
+  endif()
+  ergohand_compiled_library(ergohand_compiled${suffix} ${flags} ergohand src/posture_fit.cpp
+                            src/motion_metrics.cpp)
+  if(TARGET ergohand_optimizer)
+    ergohand_compiled_library(ergohand_optimizer_compiled${suffix} ${flags}
+                              "ergohand_optimizer;ergohand_compiled${suffix}" src/optimizer.cpp)
+  endif()
+endwhile()
+add_library(ergohand::compiled ALIAS ergohand_compiled)
 if(TARGET ergohand_optimizer)
-  function(ergohand_optimizer_library name flags)
-    add_library(${name} STATIC src/optimizer.cpp)
-    target_link_libraries(${name} PUBLIC ergohand_optimizer PRIVATE ${flags})
-    target_compile_definitions(${name} PUBLIC ERGOHAND_SEPARATE_COMPILATION)
-    target_compile_options(${name} PRIVATE $<$<CONFIG:Debug>:-O1>)
-  endfunction()
-  ergohand_optimizer_library(ergohand_optimizer_compiled ergohand_dev_flags)
   add_library(ergohand::optimizer_compiled ALIAS ergohand_optimizer_compiled)
-  if(ERGOHAND_SANITIZE_THREADS)
-    ergohand_optimizer_library(ergohand_optimizer_compiled_threads ergohand_threads_dev_flags)
-  else()
+endif()
+if(NOT ERGOHAND_SANITIZE_THREADS)
+  add_library(ergohand_compiled_threads ALIAS ergohand_compiled)
+  if(TARGET ergohand_optimizer)
     add_library(ergohand_optimizer_compiled_threads ALIAS ergohand_optimizer_compiled)
   endif()
 endif()

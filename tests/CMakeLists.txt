@@ -37,6 +37,10 @@ foreach(name IN LISTS ERGOHAND_TESTS)
   target_link_libraries(${name} PRIVATE ergohand_test_main)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS core)
 endforeach()
+# Those of the posture fit and the motion metrics use the separately compiled instances
+# (ergohand::compiled); test_no_alloc instantiates its own, under EIGEN_RUNTIME_NO_MALLOC.
+target_link_libraries(test_posture_fit PRIVATE ergohand::compiled)
+target_link_libraries(test_motion_metrics PRIVATE ergohand::compiled)
 # The allocation checks need Eigen's runtime malloc hook in that executable only. Three
 # translation units (helpers/no_alloc.hpp first in each), so that they compile in parallel.
 target_sources(test_no_alloc PRIVATE test_no_alloc_fit.cpp test_no_alloc_motion.cpp)
@@ -136,7 +140,8 @@ if(ERGOHAND_BUILD_EXAMPLES)
   set(ERGOHAND_XSENS_TESTS test_xsens_mvnx test_xsens_pose)
   foreach(name IN LISTS ERGOHAND_XSENS_TESTS)
     add_executable(${name} ${name}.cpp)
-    target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_xsens ergohand_xsens_data)
+    target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_xsens ergohand_xsens_data
+                                          ergohand::compiled)
     catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS xsens SKIP_RETURN_CODE
                          ${ERGOHAND_SKIP_RETURN_CODE})
   endforeach()
@@ -215,7 +220,7 @@ target_sources(test_no_alloc PRIVATE test_no_alloc_session.cpp)
 if(ERGOHAND_BUILD_EXAMPLES AND (NOT ERGOHAND_SANITIZE OR ERGOHAND_SANITIZE_THREADS))
   add_executable(test_cli_panda_handover test_cli_panda_handover.cpp)
   target_link_libraries(test_cli_panda_handover PRIVATE ergohand_test_main ergohand_xsens
-                                                        nlohmann_json::nlohmann_json)
+                                                        ergohand::compiled nlohmann_json::nlohmann_json)
   target_compile_definitions(
     test_cli_panda_handover
     PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_panda>"

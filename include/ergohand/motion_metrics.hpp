@@ -242,4 +242,11 @@ template <typename Scalar>
   return m;
 }
 
+#if defined(ERGOHAND_SEPARATE_COMPILATION)
+// Instantiated once, in src/motion_metrics.cpp (docs/performance.md, "Separate compilation").
+extern template MotionMetrics<double> compute_motion_metrics<double>(
+    const ConstSamplesRef<double>&, const Eigen::Ref<const JointSamples<double>>&,
+    const Eigen::Ref<const JointSamples<double>>&, const MotionMetricsOptions<double>&);
+#endif
+
 }  // namespace ergohand

@@ -313,4 +313,12 @@ template <typename Scalar>
   return m;
 }
 
+#if defined(ERGOHAND_SEPARATE_COMPILATION)
+// Instantiated once, in src/posture_fit.cpp (docs/performance.md, "Separate compilation").
+extern template PostureFit<double> fit_posture<double>(
+    const ArmModel<double>&, const PostureMeasurement<double>&,
+    const detail::NonDeduced_t<JointVector<double>>&,
+    const detail::NonDeduced_t<JointVector<double>>&, const PostureFitOptions<double>&) noexcept;
+#endif
+
 }  // namespace ergohand
