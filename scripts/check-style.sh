@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Checks the house style (CONTRIBUTING.md, "House style"):
-#  1. clang-format-14 --dry-run --Werror over every C++ source (include, examples, tests,
+#  1. clang-format-14 --dry-run --Werror over every C++ source (include, src, examples, tests,
 #     benchmarks, fuzz) against .clang-format;
 #  2. clang-tidy-14 with the curated .clang-tidy over one translation unit that includes every
 #     library header (include/ergohand/**), so each header is checked once.
@@ -24,7 +24,7 @@ list_sources() {
 }
 
 echo "=== ergohand style: clang-format ==="
-mapfile -t sources < <(list_sources include examples tests benchmarks fuzz)
+mapfile -t sources < <(list_sources include src examples tests benchmarks fuzz)
 "$clang_format" --dry-run --Werror --style=file "${sources[@]}"
 echo "clang-format: ${#sources[@]} files clean"
 
