@@ -120,12 +120,13 @@ endif()
 # compute_motion_metrics<double> are instantiated once (src/posture_fit.cpp,
 # src/motion_metrics.cpp); one that links ergohand::optimizer_compiled also sees only the
 # declarations of HandoverOptimizer's members, compiled in src/optimizer.cpp. The project's
-# tests, programs and benchmarks use them (5-12 CPU-s less per unit that solves, fits or
-# scores); add_subdirectory users may. Not installed: the package stays header-only. -O1 in
+# tests and programs use them (5-12 CPU-s less per unit that solves, fits or scores; the
+# benchmarks stay header-only); add_subdirectory users may. Not installed: the package stays header-only. -O1 in
 # Debug, as the real-time paths that use them are (examples/panda). Each has a _threads
 # variant with ergohand_panda's sanitizers (ERGOHAND_SANITIZE_THREADS).
 function(ergohand_compiled_library name flags public)
-  add_library(${name} STATIC ${ARGN})
+  # Built only for the targets that link it (an add_subdirectory user who does not pays nothing).
+  add_library(${name} STATIC EXCLUDE_FROM_ALL ${ARGN})
   target_link_libraries(${name} PUBLIC ${public} PRIVATE ${flags})
   target_compile_definitions(${name} PUBLIC ERGOHAND_SEPARATE_COMPILATION)
   target_compile_options(${name} PRIVATE $<$<CONFIG:Debug>:-O1>)

@@ -8,7 +8,9 @@ find_package(benchmark REQUIRED CONFIG)
 add_library(ergohand_bench_common INTERFACE)
 target_include_directories(ergohand_bench_common INTERFACE ${PROJECT_SOURCE_DIR}/tests
                                                            ${PROJECT_SOURCE_DIR}/examples/quickstart)
-target_link_libraries(ergohand_bench_common INTERFACE ergohand::optimizer_compiled ergohand_dev_flags)
+# Header-only, as users build by default: separately compiled, the solves of bench_optimizer were
+# about 3 % slower (docs/performance.md, "Separate compilation").
+target_link_libraries(ergohand_bench_common INTERFACE ergohand::optimizer ergohand_dev_flags)
 
 set(ERGOHAND_BENCHMARKS bench_kinematics bench_problem bench_optimizer bench_posture_fit bench_trajectory)
 foreach(name IN LISTS ERGOHAND_BENCHMARKS)
