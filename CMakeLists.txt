@@ -121,11 +121,11 @@ endif()
 # src/motion_metrics.cpp); one that links ergohand::optimizer_compiled also sees only the
 # declarations of HandoverOptimizer's members, compiled in src/optimizer.cpp. The project's
 # tests and programs use them (5-12 CPU-s less per unit that solves, fits or scores; the
-# benchmarks stay header-only); add_subdirectory users may. Not installed: the package stays header-only. -O1 in
-# Debug, as the real-time paths that use them are (examples/panda). Each has a _threads
-# variant with ergohand_panda's sanitizers (ERGOHAND_SANITIZE_THREADS).
+# benchmarks stay header-only); add_subdirectory users may. Not installed: the package stays
+# header-only. -O1 in Debug, as the real-time paths that use them are (examples/panda). Each
+# has a _threads variant with ergohand_panda's sanitizers (ERGOHAND_SANITIZE_THREADS).
 function(ergohand_compiled_library name flags public)
-  # Built only for the targets that link it (an add_subdirectory user who does not pays nothing).
+  # Built only for the targets that link it: an add_subdirectory user who does not, pays nothing.
   add_library(${name} STATIC EXCLUDE_FROM_ALL ${ARGN})
   target_link_libraries(${name} PUBLIC ${public} PRIVATE ${flags})
   target_compile_definitions(${name} PUBLIC ERGOHAND_SEPARATE_COMPILATION)

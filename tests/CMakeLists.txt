@@ -45,7 +45,8 @@ target_link_libraries(test_motion_metrics PRIVATE ergohand::compiled)
 # translation units (helpers/no_alloc.hpp first in each), so that they compile in parallel.
 target_sources(test_no_alloc PRIVATE test_no_alloc_fit.cpp test_no_alloc_motion.cpp)
 target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-# The optimiser's tests need NLopt: ergohand::optimizer; the others use the Eigen-only core.
+# The optimiser's tests need NLopt: ergohand::optimizer (compiled once, in
+# ergohand::optimizer_compiled); the others use the Eigen-only core.
 target_link_libraries(test_optimizer PRIVATE ergohand::optimizer_compiled)
 target_link_libraries(test_no_alloc PRIVATE ergohand::optimizer)
 # ERGOHAND_ASSERT's death tests: asserts on in every build type, in this executable only.

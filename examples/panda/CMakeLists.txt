@@ -71,7 +71,9 @@ find_package(CLI11 2 REQUIRED CONFIG)
 add_executable(ergohand_panda main.cpp commands/handover.cpp)
 # examples/ on the include path: the JSON readers, the error line and the I/O of examples/cli.
 target_include_directories(ergohand_panda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ergohand_panda PRIVATE ${ERGOHAND_PANDA_ergohand_panda_core_LIB} ergohand_optimizer_compiled_threads
+# The optimiser, compiled once (ergohand::optimizer_compiled), with this program's sanitizers.
+target_link_libraries(ergohand_panda PRIVATE ${ERGOHAND_PANDA_ergohand_panda_core_LIB}
+                                             ergohand_optimizer_compiled_threads
                                              nlohmann_json::nlohmann_json CLI11::CLI11
                                              ergohand_xsens ergohand_threads_dev_flags)
 # The tests run this program's moves and online sessions in real time; at -O0 under the
