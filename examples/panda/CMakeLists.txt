@@ -5,17 +5,14 @@
 # ergohand_panda. Static libraries: the core (IK, impedance law, move planner) and the backends
 # that link a simulator or libfranka; the kinematics, checks and dry backend are header-only.
 
-# Every library here is built once per set of sanitizers: <name> with ergohand_dev_flags, for
-# the tests, and when ERGOHAND_SANITIZE_THREADS gives ergohand_panda other sanitizers, a second
-# one, <name>_threads, with those, for ergohand_panda (one process, one set of sanitizers).
+# Every library here is built once per set of sanitizers (ergohand_library_variants, top-level
+# CMakeLists.txt): <name> with ergohand_dev_flags, for the tests, and when
+# ERGOHAND_SANITIZE_THREADS gives ergohand_panda other sanitizers, a second one,
+# <name>_threads, with those, for ergohand_panda (one process, one set of sanitizers).
 # ergohand_panda_library(<name> <link> <sources>...) makes them; ERGOHAND_PANDA_<name>_LIB
 # names the one the program links.
-set(ergohand_panda_variants "-" ergohand_dev_flags)  # "-": no suffix
-if(ERGOHAND_SANITIZE_THREADS)
-  list(APPEND ergohand_panda_variants _threads ergohand_threads_dev_flags)
-endif()
 function(ergohand_panda_library name link)
-  set(variants ${ergohand_panda_variants})
+  set(variants ${ergohand_library_variants})
   while(variants)
     list(POP_FRONT variants suffix flags)
     if(suffix STREQUAL "-")
