@@ -131,27 +131,30 @@ function(ergohand_compiled_library name flags public)
   target_compile_definitions(${name} PUBLIC ERGOHAND_SEPARATE_COMPILATION)
   target_compile_options(${name} PRIVATE $<$<CONFIG:Debug>:-O1>)
 endfunction()
-# The sets of sanitizers a library is built for, as (suffix, flags) pairs: no suffix ("-") with
-# ergohand_dev_flags, for the tests, and _threads with ergohand_threads_dev_flags when
-# ERGOHAND_SANITIZE_THREADS gives ergohand_panda other sanitizers (examples/panda uses it too).
-set(ergohand_library_variants "-" ergohand_dev_flags)
+# The sets of sanitizers a library is built for (examples/panda uses them too):
+# ergohand_dev_flags, for the tests, and ergohand_threads_dev_flags when
+# ERGOHAND_SANITIZE_THREADS gives ergohand_panda other sanitizers. ergohand_library_suffix
+# names the variant: <name> for the first, <name>_threads for the second.
+set(ergohand_library_variants ergohand_dev_flags)
 if(ERGOHAND_SANITIZE_THREADS)
-  list(APPEND ergohand_library_variants _threads ergohand_threads_dev_flags)
+  list(APPEND ergohand_library_variants ergohand_threads_dev_flags)
 endif()
-set(variants ${ergohand_library_variants})
-while(variants)
-  list(POP_FRONT variants suffix flags)
-  if(suffix STREQUAL "-")
-    set(suffix "")
+function(ergohand_library_suffix flags out)
+  if(flags STREQUAL "ergohand_threads_dev_flags")
+    set(${out} _threads PARENT_SCOPE)
+  else()
+    set(${out} "" PARENT_SCOPE)
   endif()
+endfunction()
+foreach(flags IN LISTS ergohand_library_variants)
+  ergohand_library_suffix(${flags} suffix)
   ergohand_compiled_library(ergohand_compiled${suffix} ${flags} ergohand src/posture_fit.cpp
                             src/motion_metrics.cpp)
   if(TARGET ergohand_optimizer)
     ergohand_compiled_library(ergohand_optimizer_compiled${suffix} ${flags}
                               "ergohand_optimizer;ergohand_compiled${suffix}" src/optimizer.cpp)
   endif()
-endwhile()
-unset(variants)
+endforeach()
 unset(suffix)
 unset(flags)
 add_library(ergohand::compiled ALIAS ergohand_compiled)

@@ -12,12 +12,8 @@
 # ergohand_panda_library(<name> <link> <sources>...) makes them; ERGOHAND_PANDA_<name>_LIB
 # names the one the program links.
 function(ergohand_panda_library name link)
-  set(variants ${ergohand_library_variants})
-  while(variants)
-    list(POP_FRONT variants suffix flags)
-    if(suffix STREQUAL "-")
-      set(suffix "")
-    endif()
+  foreach(flags IN LISTS ergohand_library_variants)
+    ergohand_library_suffix(${flags} suffix)
     add_library(${name}${suffix} STATIC ${ARGN})
     target_link_libraries(${name}${suffix} PRIVATE ${flags})
     if(name STREQUAL "ergohand_panda_core")
@@ -30,7 +26,7 @@ function(ergohand_panda_library name link)
     # real time under the sanitizers; -O1 keeps them effective (docs/panda.md §7.4).
     target_compile_options(${name}${suffix} PRIVATE $<$<CONFIG:Debug>:-O1>)
     set(ERGOHAND_PANDA_${name}_LIB ${name}${suffix} PARENT_SCOPE)
-  endwhile()
+  endforeach()
 endfunction()
 
 # --- Kinematics, IK, controller, checks, motion, dry backend ---------------------------------
