@@ -119,11 +119,13 @@ endif()
 # ergohand::compiled sees ERGOHAND_SEPARATE_COMPILATION, under which fit_posture<double> and
 # compute_motion_metrics<double> are instantiated once (src/posture_fit.cpp,
 # src/motion_metrics.cpp); one that links ergohand::optimizer_compiled also sees only the
-# declarations of HandoverOptimizer's members, compiled in src/optimizer.cpp. The project's
-# tests and programs use them (5-12 CPU-s less per unit that solves, fits or scores; the
-# benchmarks stay header-only); add_subdirectory users may. Not installed: the package stays
-# header-only. -O1 in Debug, as the real-time paths that use them are (examples/panda). Each
-# has a _threads variant with ergohand_panda's sanitizers (ERGOHAND_SANITIZE_THREADS).
+# declarations of HandoverOptimizer's members, compiled in src/optimizer.cpp; one that links
+# ergohand::stats_compiled, those of the statistics' distributions and eigenvalues, compiled
+# with Boost.Math in src/stats.cpp. The project's tests and programs use them (5-12 CPU-s
+# less per unit that solves, fits, scores or tests; the benchmarks stay header-only);
+# add_subdirectory users may. Not installed: the package stays header-only. -O1 in Debug, as
+# the real-time paths that use them are (examples/panda). The first two have a _threads
+# variant with ergohand_panda's sanitizers (ERGOHAND_SANITIZE_THREADS).
 function(ergohand_compiled_library name flags public)
   # Built only for the targets that link it: an add_subdirectory user who does not, pays nothing.
   add_library(${name} STATIC EXCLUDE_FROM_ALL ${ARGN})
@@ -158,6 +160,11 @@ endforeach()
 unset(suffix)
 unset(flags)
 add_library(ergohand::compiled ALIAS ergohand_compiled)
+if(TARGET ergohand_stats)
+  ergohand_compiled_library(ergohand_stats_compiled ergohand_dev_flags
+                            "ergohand_stats;ergohand_compiled" src/stats.cpp)
+  add_library(ergohand::stats_compiled ALIAS ergohand_stats_compiled)
+endif()
 if(TARGET ergohand_optimizer)
   add_library(ergohand::optimizer_compiled ALIAS ergohand_optimizer_compiled)
 endif()

@@ -74,14 +74,14 @@ run_suite release -DCMAKE_BUILD_TYPE=Release -DERGOHAND_BUILD_BENCHMARKS=ON "${f
 # The sanitizer suite is built by Clang (so CI compiles everything with two compilers; Clang
 # compiles this Debug code about 2.5 times faster than GCC), with line tables only (-g1:
 # reports keep file:line), and leaves out what is a property of the sources rather than of the
-# build, which the Release suite covers: the package tests, the headers-alone check and the
-# example programs. The multi-threaded ergohand_panda (receiver, control loop, log writer)
+# build, which the Release suite covers: the package tests, the source checks (no allocation,
+# ODR, every header alone) and the example programs. The multi-threaded ergohand_panda (receiver, control loop, log writer)
 # runs under ThreadSanitizer instead, in its end-to-end tests (docs/online.md §5).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   TSAN_OPTIONS=halt_on_error=1 \
   run_suite sanitize -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
   -DERGOHAND_SANITIZE=address,undefined -DERGOHAND_SANITIZE_THREADS=thread \
-  -DERGOHAND_BUILD_PACKAGE_TESTS=OFF -DERGOHAND_CHECK_HEADERS_ALONE=OFF \
+  -DERGOHAND_BUILD_PACKAGE_TESTS=OFF -DERGOHAND_SOURCE_CHECKS=OFF \
   -DERGOHAND_BUILD_EXAMPLE_PROGRAMS=OFF -DCMAKE_CXX_FLAGS_DEBUG=-g1
 "$root/build/release/examples/quickstart/ergohand_quickstart" >/dev/null
 bash "$root/scripts/fuzz.sh"

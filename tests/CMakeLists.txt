@@ -3,6 +3,9 @@ find_package(Catch2 2 REQUIRED CONFIG)
 include(Catch)
 
 add_library(ergohand_test_main STATIC main.cpp)
+# Catch2's runner and assertion handling at -O1 in optimised builds: it compiles in about two
+# thirds of the time of -O3, and the tests' assertions are not what they measure.
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS $<$<NOT:$<CONFIG:Debug>>:-O1>)
 target_link_libraries(ergohand_test_main PUBLIC Catch2::Catch2 ergohand::ergohand
                                                 ergohand_dev_flags)
 target_include_directories(ergohand_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,40 +33,47 @@ set(ERGOHAND_TESTS
     test_smoothness
     test_motion_metrics
     test_posture_fit
-    test_xsens_protocol
-    test_no_alloc)
+    test_xsens_protocol)
 foreach(name IN LISTS ERGOHAND_TESTS)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ergohand_test_main)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS core)
 endforeach()
 # Those of the posture fit and the motion metrics use the separately compiled instances
-# (ergohand::compiled); test_no_alloc instantiates its own, under EIGEN_RUNTIME_NO_MALLOC.
+# (ergohand::compiled), the optimiser's those of ergohand::optimizer_compiled (NLopt); the
+# others use the Eigen-only core.
 target_link_libraries(test_posture_fit PRIVATE ergohand::compiled)
 target_link_libraries(test_motion_metrics PRIVATE ergohand::compiled)
-# The allocation checks need Eigen's runtime malloc hook in that executable only. Three
-# translation units (helpers/no_alloc.hpp first in each), so that they compile in parallel.
-target_sources(test_no_alloc PRIVATE test_no_alloc_fit.cpp test_no_alloc_motion.cpp)
-target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-# The optimiser's tests need NLopt: ergohand::optimizer (compiled once, in
-# ergohand::optimizer_compiled); the others use the Eigen-only core.
 target_link_libraries(test_optimizer PRIVATE ergohand::optimizer_compiled)
-target_link_libraries(test_no_alloc PRIVATE ergohand::optimizer)
 # ERGOHAND_ASSERT's death tests: asserts on in every build type, in this executable only.
 add_executable(test_asserts test_asserts.cpp)
 target_link_libraries(test_asserts PRIVATE ergohand_test_main)
 target_compile_definitions(test_asserts PRIVATE ERGOHAND_ENABLE_ASSERTS)
 catch_discover_tests(test_asserts TEST_PREFIX "test_asserts:" PROPERTIES LABELS core)
 
-# ODR: two translation units that both include the umbrella header link into one program.
-add_executable(test_odr test_odr_a.cpp test_odr_b.cpp)
-target_link_libraries(test_odr PRIVATE ergohand_test_main ergohand::optimizer)
-catch_discover_tests(test_odr TEST_PREFIX "test_odr:" PROPERTIES LABELS structure)
+# The checks of properties of the sources rather than of the build: no allocation on the hot
+# paths, the umbrella header in two translation units of one program, every public header on
+# its own. The sanitizer suite turns them off (scripts/test.sh); the Release suite runs them.
+option(ERGOHAND_SOURCE_CHECKS "Build the allocation, ODR and headers-alone checks" ON)
+if(ERGOHAND_SOURCE_CHECKS)
+  # The allocation checks need Eigen's runtime malloc hook in that executable only, and their
+  # own header-only instances. Four translation units (helpers/no_alloc.hpp first in each), so
+  # that they compile in parallel.
+  add_executable(test_no_alloc test_no_alloc.cpp test_no_alloc_fit.cpp test_no_alloc_motion.cpp
+                               test_no_alloc_session.cpp)
+  target_link_libraries(test_no_alloc PRIVATE ergohand_test_main ergohand::optimizer)
+  target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  catch_discover_tests(test_no_alloc TEST_PREFIX "test_no_alloc:" PROPERTIES LABELS core)
 
-# Every public header compiles on its own: one generated translation unit per header. A
-# property of the sources, not of the build: the sanitizer suite turns it off.
-option(ERGOHAND_CHECK_HEADERS_ALONE "Compile every public header on its own" ON)
-if(ERGOHAND_CHECK_HEADERS_ALONE)
+  # ODR: two translation units that both include the umbrella header link into one program.
+  add_executable(test_odr test_odr_a.cpp test_odr_b.cpp)
+  target_link_libraries(test_odr PRIVATE ergohand_test_main ergohand::optimizer)
+  catch_discover_tests(test_odr TEST_PREFIX "test_odr:" PROPERTIES LABELS structure)
+
+  # Every public header compiles on its own: one generated translation unit per header, as
+  # this repository's tests and programs see it (ERGOHAND_SEPARATE_COMPILATION: the optimiser's
+  # members declared only, without NLopt's header); a header whose text depends on that macro
+  # also as a header-only user sees it.
   file(GLOB_RECURSE ERGOHAND_PUBLIC_HEADERS CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/include/ergohand/*.hpp)
   # The umbrella only includes the others; test_odr compiles it alone (without precompiled
@@ -73,16 +83,21 @@ if(ERGOHAND_CHECK_HEADERS_ALONE)
   foreach(header IN LISTS ERGOHAND_PUBLIC_HEADERS)
     file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${header})
     string(MAKE_C_IDENTIFIER ${rel} id)
-    set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${id}.cpp)
-    file(CONFIGURE OUTPUT ${tu} CONTENT "#include <${rel}>\n#include <${rel}>\n")
-    list(APPEND ERGOHAND_HEADER_TUS ${tu})
+    set(twice "#include <${rel}>\n#include <${rel}>\n")
+    set(separate "#define ERGOHAND_SEPARATE_COMPILATION\n${twice}")
+    if(rel STREQUAL "ergohand/optimizer.hpp")
+      string(APPEND separate "#ifdef NLOPT_H\n#error \"optimizer.hpp includes nlopt.h under "
+             "ERGOHAND_SEPARATE_COMPILATION\"\n#endif\n")
+    endif()
+    set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${id})
+    file(CONFIGURE OUTPUT ${tu}.cpp CONTENT "${separate}")
+    list(APPEND ERGOHAND_HEADER_TUS ${tu}.cpp)
+    file(STRINGS ${header} conditional REGEX "^#[ \t]*if.*ERGOHAND_SEPARATE_COMPILATION")
+    if(conditional)
+      file(CONFIGURE OUTPUT ${tu}_header_only.cpp CONTENT "${twice}")
+      list(APPEND ERGOHAND_HEADER_TUS ${tu}_header_only.cpp)
+    endif()
   endforeach()
-  # optimizer.hpp also as a separately compiled optimiser's user sees it: the declarations
-  # alone, without NLopt's header (src/optimizer.cpp defines them).
-  set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_alone/ergohand_optimizer_hpp_separate.cpp)
-  file(CONFIGURE OUTPUT ${tu}
-       CONTENT "#define ERGOHAND_SEPARATE_COMPILATION\n#include <ergohand/optimizer.hpp>\n#include <ergohand/optimizer.hpp>\n#ifdef NLOPT_H\n#error \"optimizer.hpp includes nlopt.h under ERGOHAND_SEPARATE_COMPILATION\"\n#endif\n")
-  list(APPEND ERGOHAND_HEADER_TUS ${tu})
   add_library(test_headers_alone OBJECT ${ERGOHAND_HEADER_TUS})
   target_link_libraries(test_headers_alone PRIVATE ergohand::optimizer ergohand::stats
                                                    ergohand_dev_flags)
@@ -212,7 +227,6 @@ target_link_libraries(test_handover_session PRIVATE ergohand_test_main
 target_include_directories(test_handover_session PRIVATE ${PROJECT_SOURCE_DIR}/examples/quickstart)
 catch_discover_tests(test_handover_session TEST_PREFIX "test_handover_session:"
                      PROPERTIES LABELS "core;online")
-target_sources(test_no_alloc PRIVATE test_no_alloc_session.cpp)
 # (online O3)
 # The online handover end to end (docs/online.md §5): synthetic MVN users over loopback against
 # `ergohand listen` and `ergohand_panda handover`. In a sanitized build only when ergohand_panda
@@ -255,12 +269,12 @@ endif()
 # (stats tests)
 # ergohand::stats (docs/stats.md) against published reference values.
 add_executable(test_stats test_stats.cpp)
-target_link_libraries(test_stats PRIVATE ergohand_test_main ergohand::stats)
+target_link_libraries(test_stats PRIVATE ergohand_test_main ergohand::stats_compiled)
 catch_discover_tests(test_stats TEST_PREFIX "test_stats:" PROPERTIES LABELS core)
 # `ergohand stats` end to end, against the library on the same trials.
 if(ERGOHAND_BUILD_EXAMPLES)
   add_executable(test_cli_stats test_cli_stats.cpp)
-  target_link_libraries(test_cli_stats PRIVATE ergohand_test_main ergohand::stats
+  target_link_libraries(test_cli_stats PRIVATE ergohand_test_main ergohand::stats_compiled
                                                nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli_stats PRIVATE ERGOHAND_CLI_PATH="$<TARGET_FILE:ergohand_cli>")
   add_dependencies(test_cli_stats ergohand_cli)

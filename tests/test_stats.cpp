@@ -15,6 +15,12 @@
 #include <string>
 #include <vector>
 
+// This unit links ergohand::stats_compiled: the distributions and eigenvalues are compiled
+// once, in src/stats.cpp, and it sees their declarations only, without Boost.Math's headers.
+#if !defined(ERGOHAND_SEPARATE_COMPILATION) || defined(BOOST_STATS_NORMAL_HPP)
+#error "test_stats must see the declarations of the separately compiled distributions only"
+#endif
+
 using namespace ergohand::stats;
 using ergohand::test::error_of;
 

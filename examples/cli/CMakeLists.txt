@@ -6,4 +6,4 @@ set_target_properties(ergohand_cli PROPERTIES OUTPUT_NAME ergohand)
 # Unlike ergohand_panda, left at -O0 in Debug (docs/performance.md, "CI build time").
 target_link_libraries(ergohand_cli PRIVATE ergohand::optimizer_compiled
                                            nlohmann_json::nlohmann_json CLI11::CLI11
-                                           ergohand_xsens ergohand_dev_flags ergohand::stats)
+                                           ergohand_xsens ergohand_dev_flags ergohand::stats_compiled)

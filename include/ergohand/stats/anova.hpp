@@ -4,12 +4,10 @@
 /// correction (docs/stats.md §3; Mauchly 1940, Greenhouse & Geisser 1959).
 #pragma once
 
+#include <ergohand/stats/detail/distributions.hpp>
 #include <ergohand/types.hpp>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
-#include <boost/math/distributions/chi_squared.hpp>
-#include <boost/math/distributions/fisher_f.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -88,8 +86,7 @@ struct RmAnova {
   r.df2 = double(n - 1) * double(k - 1);
   r.F = (r.ss_condition / r.df1) / (r.ss_error / r.df2);
   r.partial_eta2 = r.ss_condition / (r.ss_condition + r.ss_error);
-  r.p = boost::math::cdf(
-      boost::math::complement(boost::math::fisher_f_distribution<double>(r.df1, r.df2), r.F));
+  r.p = detail::fisher_f_upper(r.df1, r.df2, r.F);
   r.p_gg = r.p;
   if (k == 2) return r;
 
@@ -104,12 +101,10 @@ struct RmAnova {
   const Eigen::MatrixXd centred = c.rowwise() - col.transpose();
   const Eigen::MatrixXd s = centred.transpose() * centred / double(n - 1);
   const Eigen::MatrixXd sigma = contrasts.transpose() * s * contrasts;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(sigma, Eigen::EigenvaluesOnly);
-  const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(0.0);
+  const Eigen::VectorXd lambda = detail::symmetric_eigenvalues(sigma).cwiseMax(0.0);
   const double trace = lambda.sum();
   r.gg_epsilon = trace * trace / (double(p) * lambda.squaredNorm());
-  r.p_gg = boost::math::cdf(boost::math::complement(
-      boost::math::fisher_f_distribution<double>(r.df1 * r.gg_epsilon, r.df2 * r.gg_epsilon), r.F));
+  r.p_gg = detail::fisher_f_upper(r.df1 * r.gg_epsilon, r.df2 * r.gg_epsilon, r.F);
   // ln W = Σ ln λ − p ln(tr/p), from the eigenvalues (no overflow of det for large p).
   r.sphericity_tested = true;
   double log_w = -double(p) * std::log(trace / double(p));
@@ -120,8 +115,7 @@ struct RmAnova {
   const double factor = double(n - 1) - (2.0 * p * p + p + 2.0) / (6.0 * p);
   r.mauchly_chi2 = -factor * log_w;
   if (r.mauchly_W > 0 && std::isfinite(r.mauchly_chi2) && r.mauchly_chi2 >= 0)
-    r.mauchly_p = boost::math::cdf(boost::math::complement(
-        boost::math::chi_squared_distribution<double>(r.mauchly_df), r.mauchly_chi2));
+    r.mauchly_p = detail::chi_squared_upper(r.mauchly_df, r.mauchly_chi2);
   else
     r.mauchly_p = 0;  // singular contrast covariance: sphericity rejected outright
   return r;

@@ -4,10 +4,10 @@
 /// (docs/stats.md §4; Friedman 1937, J. Am. Stat. Assoc. 32:675-701).
 #pragma once
 
+#include <ergohand/stats/detail/distributions.hpp>
 #include <ergohand/types.hpp>
 
 #include <Eigen/Core>
-#include <boost/math/distributions/chi_squared.hpp>
 
 #include <algorithm>
 #include <cstddef>
@@ -90,8 +90,7 @@ namespace detail {
   r.chi2 = (12.0 / (dn * dk * (dk + 1.0)) * sum_sq - 3.0 * dn * (dk + 1.0)) / denominator;
   r.chi2 = std::max(r.chi2, 0.0);
   r.df = dk - 1.0;
-  r.p = boost::math::cdf(
-      boost::math::complement(boost::math::chi_squared_distribution<double>(r.df), r.chi2));
+  r.p = detail::chi_squared_upper(r.df, r.chi2);
   r.kendall_w = r.chi2 / (dn * (dk - 1.0));
   return r;
 }

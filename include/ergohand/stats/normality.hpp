@@ -5,10 +5,10 @@
 /// D'Agostino & Stephens 1986, Goodness-of-Fit Techniques, ch. 4, Table 4.9).
 #pragma once
 
+#include <ergohand/stats/detail/distributions.hpp>
 #include <ergohand/types.hpp>
 
 #include <Eigen/Core>
-#include <boost/math/distributions/normal.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -73,14 +73,13 @@ struct AndersonDarling {
     os << "constant data (every value " << v.front() << ")";
     throw Error("x", os.str());
   }
-  const boost::math::normal_distribution<double> normal;
   double sum = 0;
   for (int i = 0; i < n; ++i) {
     const double lo = (v[static_cast<std::size_t>(i)] - mean) / s;
     const double hi = (v[static_cast<std::size_t>(n - 1 - i)] - mean) / s;
     // ln Φ(lo) + ln(1 − Φ(hi)), the upper tail by the complement for accuracy.
-    sum += double(2 * i + 1) * (std::log(boost::math::cdf(normal, lo)) +
-                                std::log(boost::math::cdf(boost::math::complement(normal, hi))));
+    sum +=
+        double(2 * i + 1) * (std::log(detail::normal_cdf(lo)) + std::log(detail::normal_upper(hi)));
   }
   AndersonDarling r;
   r.n = n;

@@ -5,12 +5,11 @@
 /// The differences are d_i = b_i − a_i (second condition minus first).
 #pragma once
 
+#include <ergohand/stats/detail/distributions.hpp>
 #include <ergohand/stats/friedman.hpp>
 #include <ergohand/types.hpp>
 
 #include <Eigen/Core>
-#include <boost/math/distributions/normal.hpp>
-#include <boost/math/distributions/students_t.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -80,8 +79,7 @@ namespace detail {
   r.df = double(r.n - 1);
   r.t = r.mean_difference / (sd / std::sqrt(double(r.n)));
   r.cohen_dz = r.mean_difference / sd;
-  r.p = 2.0 * boost::math::cdf(boost::math::complement(
-                  boost::math::students_t_distribution<double>(r.df), std::abs(r.t)));
+  r.p = 2.0 * detail::students_t_upper(r.df, std::abs(r.t));
   r.p = std::min(r.p, 1.0);
   return r;
 }
@@ -143,8 +141,7 @@ namespace detail {
   const double diff = w_plus - mean;
   const double correction = diff > 0 ? 0.5 : (diff < 0 ? -0.5 : 0.0);
   r.z = (diff - correction) / std::sqrt(var);
-  r.p = std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(
-                                boost::math::normal_distribution<double>(), std::abs(r.z))));
+  r.p = std::min(1.0, 2.0 * detail::normal_upper(std::abs(r.z)));
   return r;
 }
 
