@@ -301,6 +301,16 @@ target_include_directories(test_solver_tuning PRIVATE ${PROJECT_SOURCE_DIR}/benc
 target_link_libraries(test_solver_tuning PRIVATE ergohand_test_main)
 catch_discover_tests(test_solver_tuning TEST_PREFIX "test_solver_tuning:" PROPERTIES LABELS core)
 
+# -O1 in Debug for the tests whose cases run long loops of inline Eigen code: under the
+# sanitizers at -O0 the cases of test_trajectory took 25.5 s instead of 2.3 s and those of
+# test_panda_motion 12.7 s instead of 1.2 s, for 8.6 s and 4.4 s more compilation (Clang 14).
+set(ergohand_debug_o1_tests test_trajectory test_panda_motion)
+foreach(name IN LISTS ergohand_debug_o1_tests)
+  if(TARGET ${name})  # test_panda_motion exists only with ERGOHAND_BUILD_EXAMPLES
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Debug>:-O1>)
+  endif()
+endforeach()
+
 # Catch2 and Eigen precompiled once and shared by the test executables with the same flags
 # (about 1.5-2.5 s less per translation unit; docs/performance.md, "CI build time"). Not
 # shared with test_no_alloc (its eigen_assert must precede Eigen), test_odr (it checks that
@@ -331,10 +341,10 @@ if(ERGOHAND_TEST_PCH)
       test_study
       test_cli_study
       test_solver_tuning)
-  # Also not: the tests that define EIGEN_RUNTIME_NO_MALLOC before Eigen, and test_panda_sim
-  # (built at -O1 in Debug, unlike the precompiled header).
+  # Also not: the tests that define EIGEN_RUNTIME_NO_MALLOC before Eigen, and those built at
+  # -O1 in Debug, unlike the precompiled header (test_panda_sim and ergohand_debug_o1_tests).
   list(REMOVE_ITEM ergohand_pch_users test_no_alloc ${ERGOHAND_XSENS_DATA_TESTS}
-       test_panda_controller test_panda_kinematics)
+       test_panda_controller test_panda_kinematics ${ergohand_debug_o1_tests})
   foreach(name IN LISTS ergohand_pch_users)
     if(TARGET ${name})  # the example-program tests exist only with ERGOHAND_BUILD_EXAMPLES
       target_precompile_headers(${name} REUSE_FROM ergohand_test_pch)
