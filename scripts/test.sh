@@ -22,7 +22,10 @@ run_suite() {
   cmake --build "$build" -j "$jobs"
   finish_style_checks
   local log="$build/ctest.log"
-  (cd "$build" && ctest --output-on-failure -j "$jobs") 2>&1 | tee "$log"
+  # One test more than cores: the end-to-end handover tests sleep through most of their wall
+  # time (in the Release suite 78 s of wall time for 14 s of CPU), so a third slot keeps both
+  # cores busy (docs/performance.md, "CI build time").
+  (cd "$build" && ctest --output-on-failure -j "$((jobs + 1))") 2>&1 | tee "$log"
   report_skipped "$name" "$log"
 }
 
