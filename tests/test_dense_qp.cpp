@@ -3,6 +3,9 @@
 // reports infeasible ones.
 #include <ergohand/detail/dense_qp.hpp>
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/QR>
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -179,6 +182,38 @@ TEST_CASE("simple bounds give the solution and multipliers of the same bounds as
     if ((u_bounds.tail(2 * kN).array() > 0.0).any()) ++with_active_bound;
   }
   CHECK(with_active_bound > 500);  // the bounds really bind
+}
+
+TEST_CASE("an inverse factor of G gives the solution and multipliers of G", "[dense_qp]") {
+  // solve_factored(W, …) with any W, W Wᵀ = G⁻¹: here L⁻ᵀ Q for G = L Lᵀ and a random
+  // orthogonal Q, so that W is not the triangular factor solve(G, …) computes.
+  std::mt19937 rng(31);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Qp with_g, factored;
+  int optimal = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const int me = k % 3, mi = 1 + k % 15;
+    const RandomQp q = random_qp(rng, me, mi);
+    Matrix random;
+    for (int i = 0; i < kN; ++i)
+      for (int j = 0; j < kN; ++j) random(i, j) = normal(rng);
+    const Matrix Q = Eigen::HouseholderQR<Matrix>(random).householderQ();
+    const Matrix L = q.G.llt().matrixL();
+    const Matrix W = L.inverse().transpose() * Q;
+    const Vector lower = Vector::Constant(-1.5), upper = Vector::Constant(1.5);
+    Vector x_g, x_w;
+    Qp::Values u_g, u_w;
+    const auto r_g = with_g.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_g, u_g);
+    const auto r_w =
+        factored.solve_factored(W, q.g, q.A, q.b, q.equalities, lower, upper, x_w, u_w);
+    REQUIRE(r_w == r_g);
+    if (r_g != Qp::Result::Optimal) continue;
+    ++optimal;
+    const double scale = 1.0 + q.g.cwiseAbs().maxCoeff();
+    CHECK((x_w - x_g).cwiseAbs().maxCoeff() <= 1e-10 * scale);
+    CHECK((u_w - u_g).cwiseAbs().maxCoeff() <= 1e-8 * scale * (1.0 + u_g.norm()));
+  }
+  CHECK(optimal > 500);
 }
 
 TEST_CASE("a warm-started QP gives the cold solution and multipliers with fewer changes",

@@ -116,6 +116,25 @@ TEST_CASE("the Hessian is kept between solves and makes a nearby re-solve cheape
   CHECK(again < fresh);
 }
 
+TEST_CASE("the QP's inverse factor follows B through the BFGS updates", "[sqp]") {
+  // W is factorised from B once per run and then updated with B in factored form; after a
+  // run of several updates, W Wᵀ is still B⁻¹.
+  Sqp sqp;
+  for (const bool equality : {false, true}) {
+    Circle p;
+    p.with_equality = equality;
+    Vector y(0.1, -0.3);
+    int evaluations = 0;
+    REQUIRE(sqp.solve(p, y, kLower, kUpper, {}, evaluations) ==
+            ergohand::detail::SqpResult::Converged);
+    CHECK(evaluations > 3);  // several updates
+    const Sqp::Matrix& W = sqp.inverse_factor();
+    CAPTURE(equality, evaluations, sqp.hessian(), W);
+    CHECK((W * W.transpose() * sqp.hessian() - Sqp::Matrix::Identity()).cwiseAbs().maxCoeff() <=
+          1e-10);
+  }
+}
+
 TEST_CASE("SQP honours its evaluation budget and reports a failed evaluation", "[sqp]") {
   Sqp sqp;
   Circle p;

@@ -8,8 +8,9 @@
 /// with G symmetric positive definite. It is the dual active-set method of Goldfarb and
 /// Idnani (Math. Programming 27, 1983): start at the unconstrained minimum, add the most
 /// violated constraint, take primal and dual steps, drop constraints whose multiplier would
-/// turn negative. It needs no feasible start, and J = L⁻ᵀ Q and the upper-triangular R are
-/// updated as constraints enter (one Householder reflection) and leave (Givens rotations).
+/// turn negative. It needs no feasible start, and J = L⁻ᵀ Q (G = L Lᵀ, or any given W with
+/// W Wᵀ = G⁻¹ in place of L⁻ᵀ) and the upper-triangular R are updated as constraints enter
+/// (one Householder reflection) and leave (Givens rotations).
 /// Simple bounds lower ≤ x ≤ upper are handled as unit constraints without rows, and a solve
 /// can start from the last one's active set (set_warm_start). Fixed-size Eigen storage: no
 /// allocation. Real-time: yes.
@@ -41,7 +42,7 @@ class DenseQp {
   /// @param[out] x minimiser; @param[out] multipliers one per row (≥ 0 for inequalities)
   Result solve(const Matrix& G, const Vector& g, const Rows& A, const Values& b, int num_equalities,
                Vector& x, Values& multipliers) noexcept {
-    return run(G, g, A, b, num_equalities, nullptr, nullptr, x, multipliers);
+    return run(&G, g, A, b, num_equalities, nullptr, nullptr, x, multipliers);
   }
 
   /// The same with simple bounds lower ≤ x ≤ upper besides the rows of A (−∞/+∞ for none).
@@ -50,7 +51,49 @@ class DenseQp {
   /// A.rows() + 2N ≤ MaxConstraints.
   Result solve(const Matrix& G, const Vector& g, const Rows& A, const Values& b, int num_equalities,
                const Vector& lower, const Vector& upper, Vector& x, Values& multipliers) noexcept {
-    return run(G, g, A, b, num_equalities, &lower, &upper, x, multipliers);
+    return run(&G, g, A, b, num_equalities, &lower, &upper, x, multipliers);
+  }
+
+  /// The same with G given by an inverse factor W, W Wᵀ = G⁻¹ (any square W: L⁻ᵀ for
+  /// G = L Lᵀ, or the factor the SQP keeps through its BFGS updates), instead of G: no
+  /// factorisation. W must be nonsingular.
+  Result solve_factored(const Matrix& inverse_factor, const Vector& g, const Rows& A,
+                        const Values& b, int num_equalities, const Vector& lower,
+                        const Vector& upper, Vector& x, Values& multipliers) noexcept {
+    J_ = inverse_factor;
+    return run(nullptr, g, A, b, num_equalities, &lower, &upper, x, multipliers);
+  }
+
+  /// W = L⁻ᵀ for G = L Lᵀ (so that W Wᵀ = G⁻¹), in plain loops: Eigen's LLT and triangular
+  /// solves take their dynamic-size kernels for an 8 × 8 matrix. False when G is not
+  /// positive definite. Divisions are by the N reciprocals of L's diagonal only (why:
+  /// docs/performance.md).
+  static bool inverse_cholesky_transpose(const Matrix& G, Matrix& W) noexcept {
+    Matrix L = Matrix::Zero();
+    Vector inverse_diagonal;
+    for (int j = 0; j < N; ++j) {
+      double diagonal = G(j, j);
+      for (int k = 0; k < j; ++k) diagonal -= L(j, k) * L(j, k);
+      if (!(diagonal > 0.0)) return false;
+      // 1/√d = √d · (1/d): the square root and the division run side by side, not one
+      // after the other (this chain is the factorisation's latency). L(j, j) is not needed.
+      inverse_diagonal(j) = std::sqrt(diagonal) * (1.0 / diagonal);
+      for (int i = j + 1; i < N; ++i) {
+        double sum = G(i, j);
+        for (int k = 0; k < j; ++k) sum -= L(i, k) * L(j, k);
+        L(i, j) = sum * inverse_diagonal(j);
+      }
+    }
+    // Column c of L⁻¹ by forward substitution; W = (L⁻¹)ᵀ, stored row by row.
+    W.setZero();
+    for (int c = 0; c < N; ++c) {
+      for (int i = c; i < N; ++i) {
+        double sum = i == c ? 1.0 : 0.0;
+        for (int k = c; k < i; ++k) sum -= L(i, k) * W(c, k);
+        W(c, i) = sum * inverse_diagonal(i);
+      }
+    }
+    return true;
   }
 
   /// Warm start: the next solve first adds, among the constraints that were active at the end
@@ -65,7 +108,8 @@ class DenseQp {
   [[nodiscard]] int last_changes() const noexcept { return changes_; }
 
  private:
-  Result run(const Matrix& G, const Vector& g, const Rows& A, const Values& b, int num_equalities,
+  /// The solve, with J_ = L⁻ᵀ from G, or (G null) with the J_ the caller set.
+  Result run(const Matrix* G, const Vector& g, const Rows& A, const Values& b, int num_equalities,
              const Vector* lower, const Vector* upper, Vector& x, Values& multipliers) noexcept {
     const int m = static_cast<int>(A.rows());
     const int total = lower != nullptr ? m + 2 * N : m;
@@ -87,9 +131,9 @@ class DenseQp {
     changes_ = 0;
     multipliers.setZero(total);
     for (int i = 0; i < total; ++i) active_flag_[i] = false;
-    // J = L⁻ᵀ with G = L Lᵀ, so that J Jᵀ = G⁻¹; the unconstrained minimum is −J Jᵀ g.
+    // J Jᵀ = G⁻¹: the unconstrained minimum is −J Jᵀ g.
     active_count_ = 0;
-    if (!inverse_cholesky_transpose(G)) return Result::NotConvex;
+    if (G != nullptr && !inverse_cholesky_transpose(*G, J_)) return Result::NotConvex;
     x = -(J_.lazyProduct(J_.transpose().lazyProduct(g))).eval();
     const double scale = 1.0 + g.cwiseAbs().maxCoeff();
     for (int i = 0; i < m; ++i) {  // violations are compared per unit normal
@@ -224,37 +268,6 @@ class DenseQp {
       for (int j = k + 1; j < q; ++j) sum -= R_(k, j) * r_(j);
       r_(k) = sum / R_(k, k);
     }
-  }
-
-  /// J_ = L⁻ᵀ for G = L Lᵀ (plain loops: Eigen's LLT and triangular solves take their
-  /// dynamic-size kernels for an 8 × 8 matrix). False when G is not positive definite.
-  /// Divisions are by the N reciprocals of L's diagonal only (why: docs/performance.md).
-  bool inverse_cholesky_transpose(const Matrix& G) noexcept {
-    Matrix L = Matrix::Zero();
-    Vector inverse_diagonal;
-    for (int j = 0; j < N; ++j) {
-      double diagonal = G(j, j);
-      for (int k = 0; k < j; ++k) diagonal -= L(j, k) * L(j, k);
-      if (!(diagonal > 0.0)) return false;
-      // 1/√d = √d · (1/d): the square root and the division run side by side, not one
-      // after the other (this chain is the factorisation's latency). L(j, j) is not needed.
-      inverse_diagonal(j) = std::sqrt(diagonal) * (1.0 / diagonal);
-      for (int i = j + 1; i < N; ++i) {
-        double sum = G(i, j);
-        for (int k = 0; k < j; ++k) sum -= L(i, k) * L(j, k);
-        L(i, j) = sum * inverse_diagonal(j);
-      }
-    }
-    // Column c of L⁻¹ by forward substitution; J = (L⁻¹)ᵀ, stored row by row.
-    J_.setZero();
-    for (int c = 0; c < N; ++c) {
-      for (int i = c; i < N; ++i) {
-        double sum = i == c ? 1.0 : 0.0;
-        for (int k = c; k < i; ++k) sum -= L(i, k) * J_(c, k);
-        J_(c, i) = sum * inverse_diagonal(i);
-      }
-    }
-    return true;
   }
 
   /// Adds constraint i (normal's d_ from the last step_direction) with multiplier u.

@@ -9,10 +9,11 @@
 ///
 /// Each iteration solves the QP of the local model with detail::DenseQp, steps along its
 /// solution with a backtracking line search on the ℓ1 merit function f + μ(‖h‖₁ + ‖c⁺‖₁),
-/// and updates the Hessian approximation B by damped BFGS (Powell 1978). Iterates stay inside
-/// the bounds. A start from which the constraints cannot be reached is given up early
-/// (QpInfeasible, Stalled) rather than after the whole budget: the caller has other starts.
-/// No allocation. Real-time: yes (bounded by the evaluation budget).
+/// and updates the Hessian approximation B by damped BFGS (Powell 1978), and with it an
+/// inverse factor W (W Wᵀ = B⁻¹) that the QP starts from, so that no iteration factorises B.
+/// Iterates stay inside the bounds. A start from which the constraints cannot be reached is given
+/// up early (QpInfeasible, Stalled) rather than after the whole budget: the caller has other
+/// starts. No allocation. Real-time: yes (bounded by the evaluation budget).
 #pragma once
 
 #include <ergohand/detail/dense_qp.hpp>
@@ -57,6 +58,8 @@ class Sqp {
 
   /// B, the Hessian model of the Lagrangian; kept from one solve to the next.
   [[nodiscard]] const Matrix& hessian() const noexcept { return B_; }
+  /// W with W Wᵀ = B⁻¹ as the last run left it: the start of each QP (for tests).
+  [[nodiscard]] const Matrix& inverse_factor() const noexcept { return W_; }
   /// Also forgets the QP's last active set, so that a run after a reset does not depend on
   /// the runs before it (the QPs within a run start from the active set of the one before).
   void reset_hessian(const Matrix& B = Matrix::Identity()) noexcept {
@@ -75,6 +78,9 @@ class Sqp {
       return p.evaluate(at);
     };
     if (!evaluate(y)) return SqpResult::NumericFailure;
+    // W from B afresh once per run (B not positive definite: the QP would have no solution);
+    // the updates below keep it, so rounding cannot drift further than one run's updates.
+    if (!Qp::inverse_cholesky_transpose(B_, W_)) return SqpResult::QpInfeasible;
     const int me = p.num_equalities(), mi = p.num_inequalities();
     double mu = 1.0;
     int unrelaxable = 0, checkpoint = 0;
@@ -100,7 +106,7 @@ class Sqp {
       const double violation0 = violation(p);
       Vector d;
       tau_ = 0.0;
-      if (qp_.solve(B_, g, A_, b_, me, d_lower_, d_upper_, d, u_) != Qp::Result::Optimal &&
+      if (qp_.solve_factored(W_, g, A_, b_, me, d_lower_, d_upper_, d, u_) != Qp::Result::Optimal &&
           !solve_elastic(g, me, mi, d))
         return SqpResult::QpInfeasible;
       // Early exits from starts that lead nowhere (a feasible start is never given up).
@@ -135,7 +141,6 @@ class Sqp {
       // The model's decrease of the merit along d (an elastic step removes 1 − τ of the
       // violation).
       const double slope = std::min(g.dot(d) - mu * (1.0 - tau_) * violation0, 0.0);
-      const Vector grad_lagrangian0 = lagrangian_gradient_at_rows(g, me, mi);
 
       double alpha = 1.0;
       Vector y_new;
@@ -152,27 +157,43 @@ class Sqp {
         alpha *= 0.5;
         if (alpha < 1e-10) return SqpResult::LineSearchFailed;
       }
-      // Damped BFGS on the change of the Lagrangian's gradient (same multipliers).
-      const Vector s = y_new - y;
-      Vector gamma = lagrangian_gradient(p, p.gradient(), me, mi) - grad_lagrangian0;
-      const Vector Bs = B_.lazyProduct(s);
-      const double sBs = s.dot(Bs);
-      if (sBs > 1e-300) {
-        const double sg = s.dot(gamma);
-        if (sg < 0.2 * sBs) {
-          const double theta = 0.8 * sBs / (sBs - sg);
-          gamma = theta * gamma + (1.0 - theta) * Bs;
-        }
-        // Two divisions, not 2N² (B stays exactly symmetric: each term is (a_i a_j) · c).
-        const double inverse_sg = 1.0 / s.dot(gamma), inverse_sbs = 1.0 / sBs;
-        B_ += (gamma * gamma.transpose()) * inverse_sg - (Bs * Bs.transpose()) * inverse_sbs;
-      }
+      bfgs_update(p, g, y_new - y, me, mi);
       y = y_new;
       if (evaluations >= settings.max_evaluations) return SqpResult::MaxEvaluations;
     }
   }
 
  private:
+  /// Damped BFGS on the change of the Lagrangian's gradient (the same multipliers) over the
+  /// step s, from g, the objective's gradient at its start (the QP's rows hold the
+  /// constraints' there), to the evaluated point; W_ with it.
+  template <typename Problem>
+  void bfgs_update(const Problem& p, const Vector& g, const Vector& s, int me, int mi) noexcept {
+    Vector gamma =
+        lagrangian_gradient(p, p.gradient(), me, mi) - lagrangian_gradient_at_rows(g, me, mi);
+    const Vector Bs = B_.lazyProduct(s);
+    const double sBs = s.dot(Bs);
+    if (!(sBs > 1e-300)) return;
+    const double sg = s.dot(gamma);
+    if (sg < 0.2 * sBs) {
+      const double theta = 0.8 * sBs / (sBs - sg);
+      gamma = theta * gamma + (1.0 - theta) * Bs;
+    }
+    // Two divisions, not 2N² (B stays exactly symmetric: each term is (a_i a_j) · c).
+    const double sg_damped = s.dot(gamma);
+    const double inverse_sg = 1.0 / sg_damped, inverse_sbs = 1.0 / sBs;
+    B_ += (gamma * gamma.transpose()) * inverse_sg - (Bs * Bs.transpose()) * inverse_sbs;
+    // The same update of W, in factored form (Dennis & Schnabel 1983, Numerical Methods for
+    // Unconstrained Optimization, §9.4): with B = M Mᵀ, v = Mᵀ s and β = √(sᵀγ / sᵀBs),
+    // M + a vᵀ with a = (γ − β Bs) / (β sᵀBs) is a factor of the updated B. W = M⁻ᵀ and
+    // W v = s, so Sherman–Morrison gives W − s (Wᵀ a)ᵀ / β: two matrix-vector products
+    // instead of a factorisation (det W is divided by β > 0).
+    const double beta = std::sqrt(sg_damped * inverse_sbs);
+    const Vector a = (gamma - beta * Bs) * (inverse_sbs / beta);
+    const Vector w = W_.transpose().lazyProduct(a) * (1.0 / beta);
+    W_ -= s * w.transpose();
+  }
+
   /// Far from the feasible set the linearised constraints may contradict each other or the
   /// bounds. Then (as Kraft's SLSQP does) the nonlinear rows are relaxed towards the current
   /// point by one extra variable τ ∈ [0, 1], A_i d ≥ b_i − τ b_i⁺ (equalities A_i d =
@@ -255,7 +276,8 @@ class Sqp {
   using ElasticVector = typename ElasticQp::Vector;
 
   Matrix B_{Matrix::Identity()};
-  double tau_{0.0};  ///< relaxation of the last step (0: the plain QP)
+  Matrix W_{Matrix::Identity()};  ///< W Wᵀ = B⁻¹, the QP's start (set from B by each run)
+  double tau_{0.0};               ///< relaxation of the last step (0: the plain QP)
   Qp qp_{warm_qp()};
   ElasticQp elastic_qp_{};
   typename ElasticQp::Rows elastic_A_{};
