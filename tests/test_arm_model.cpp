@@ -461,6 +461,41 @@ TEMPLATE_TEST_CASE("point_jacobian matches central differences for points on eve
     }
 }
 
+TEST_CASE("point_hessian matches central differences of the weighted point Jacobian",
+          "[arm_model][jacobian]") {
+  // H = ∂²(wᵀp)/∂q² against the central differences of Jᵀw, the analytic gradient of wᵀp.
+  std::mt19937 rng(321);
+  std::uniform_real_distribution<double> off(-0.1, 0.1);
+  for (Side side : kSides) {
+    CAPTURE(to_string(side));
+    const ArmModel<double> m =
+        make_arm_model(for_side(measured_right_arm<double>(0.3), side), side);
+    for (int k = 0; k < 6; ++k) {
+      const JointVector<double> q = random_posture<double>(rng);
+      for (Segment s : kSegments) {
+        CAPTURE(k, static_cast<int>(s));
+        const Vector3<double> s_p(off(rng), off(rng), off(rng) + 0.2);
+        const Vector3<double> w(off(rng) * 10.0, off(rng) * 10.0, off(rng) * 10.0);
+        const auto gradient = [&](const JointVector<double>& x) -> JointVector<double> {
+          const ArmFrames<double> f = fk(m, x);
+          PointJacobian<double> J;
+          point_jacobian(f, s, segment_point(f, s, s_p), J);
+          return J.transpose() * w;
+        };
+        const ArmFrames<double> f = fk(m, q);
+        PointJacobian<double> J;
+        point_jacobian(f, s, segment_point(f, s, s_p), J);
+        JointMatrix<double> H;
+        point_hessian(f, s, J, w, H);
+        const JointMatrix<double> Hn = ergohand::test::numeric_jacobian<kNumJoints>(gradient, q);
+        CHECK(max_abs_diff(H, Hn) <= 1e-7);
+        CHECK(H.isApprox(H.transpose()));
+        CHECK(H.norm() > 1e-3);
+      }
+    }
+  }
+}
+
 TEMPLATE_TEST_CASE("Jacobians of the elbow, wrist and object points match central differences",
                    "[arm_model][jacobian]", float, double) {
   using S = TestType;

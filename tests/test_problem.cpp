@@ -71,6 +71,43 @@ TEMPLATE_TEST_CASE("evaluator gradients match central differences", "[problem]",
   }
 }
 
+TEST_CASE("the Lagrangian's Hessian matches central differences of its gradient", "[problem]") {
+  // ∇²(f + λ_h h + Σ λ_i c_i) against the central differences of the analytic gradient
+  // ∇f + λ_h ∇h + Σ λ_i ∇c_i, with random multipliers on every constraint (faces, equality and
+  // both distances, the distances made active in some postures by a large d).
+  std::mt19937 rng(20261222);
+  std::uniform_real_distribution<double> angle(-1.2, 1.2), multiplier(-2.0, 2.0);
+  for (const Side side : {Side::Right, Side::Left}) {
+    HandoverProblemd p = paper_like_problem<double>(side);
+    p.task.d_safe = 0.3;
+    p.task.d_elbow = 0.2;
+    ProblemEvaluator<double> ev, probe;
+    ev.reset(p);
+    probe.reset(p);
+    const int m = ev.num_inequalities();
+    for (int trial = 0; trial < 20; ++trial) {
+      JointVectord q;
+      for (int i = 0; i < kNumJoints; ++i) q(i) = angle(rng);
+      Eigen::Matrix<double, ProblemEvaluator<double>::kMaxInequalities, 1> lambda =
+          Eigen::Matrix<double, ProblemEvaluator<double>::kMaxInequalities, 1>::Zero();
+      for (int i = 0; i < m; ++i) lambda(i) = trial % 4 == 0 && i < m - 2 ? 0.0 : multiplier(rng);
+      const double lambda_h = multiplier(rng);
+      const auto gradient = [&](const JointVectord& x) -> JointVectord {
+        probe.evaluate(x);
+        return probe.objective_gradient() + lambda_h * probe.equality_gradient() +
+               probe.inequality_jacobian().topRows(m).transpose() * lambda.head(m);
+      };
+      ev.evaluate(q);
+      JointMatrix<double> H;
+      ev.lagrangian_hessian(lambda_h, lambda, H);
+      const JointMatrix<double> Hn = test::numeric_jacobian<kNumJoints>(gradient, q);
+      CAPTURE(to_string(side), trial);
+      CHECK((H - Hn).cwiseAbs().maxCoeff() <= 1e-6 * (1.0 + Hn.cwiseAbs().maxCoeff()));
+      CHECK(H.isApprox(H.transpose()));
+    }
+  }
+}
+
 TEST_CASE("evaluator values are the documented constraint forms", "[problem]") {
   const HandoverProblemd p = paper_like_problem<double>();
   ProblemEvaluator<double> ev;

@@ -39,6 +39,16 @@ struct Circle {
   [[nodiscard]] Vector inequality_gradient(int) const { return (outside ? -2.0 : 2.0) * y; }
 };
 
+/// The same with the Hessian of the Lagrangian f − u_h h + u_c c: (2 + 2 u_c) I, or
+/// (2 − 2 u_c) I outside (h is linear), for SqpSettings::newton.
+struct CircleWithHessian : Circle {
+  template <typename Values>
+  void lagrangian_hessian(const Values& u, Sqp::Matrix& H) const {
+    const double u_c = u(num_equalities());
+    H = (2.0 + (outside ? -2.0 : 2.0) * u_c) * Sqp::Matrix::Identity();
+  }
+};
+
 const Vector kLower(-10, -10), kUpper(10, 10);
 
 /// Stay outside the circle of radius r, as close to (target, target) as possible.
@@ -133,6 +143,42 @@ TEST_CASE("the QP's inverse factor follows B through the BFGS updates", "[sqp]")
     CHECK((W * W.transpose() * sqp.hessian() - Sqp::Matrix::Identity()).cwiseAbs().maxCoeff() <=
           1e-10);
   }
+}
+
+TEST_CASE("Newton steps with the problem's Hessian: the same minimum in fewer evaluations",
+          "[sqp]") {
+  ergohand::detail::SqpSettings newton;
+  newton.newton = true;
+  for (const bool equality : {false, true}) {
+    CircleWithHessian p;
+    p.with_equality = equality;
+    Vector y_bfgs(0.1, -0.3), y_newton = y_bfgs;
+    int bfgs = 0, exact = 0;
+    Sqp a, b;
+    REQUIRE(a.solve(p, y_bfgs, kLower, kUpper, {}, bfgs) == ergohand::detail::SqpResult::Converged);
+    REQUIRE(b.solve(p, y_newton, kLower, kUpper, newton, exact) ==
+            ergohand::detail::SqpResult::Converged);
+    CAPTURE(equality, bfgs, exact);
+    CHECK((y_newton - y_bfgs).norm() <= 1e-8);
+    // With the equality, the minimum is a vertex (y0 = y1 on the circle): the constraints
+    // alone fix the steps there, whatever the Hessian.
+    CHECK(exact <= bfgs);
+    if (!equality) CHECK(exact < bfgs);
+    CHECK(b.hessian().isDiagonal(1e-12));  // B is the exact Hessian at the end
+  }
+  // Outside a circle, with the target at its centre, the Lagrangian's Hessian 2 − 2λ tends
+  // to 0 (λ → 1) and is not positive definite once λ ≥ 1: the BFGS update stands in, and the
+  // run still ends on the circle.
+  CircleWithHessian p;
+  p.outside = true;
+  p.r = 2.0;
+  p.a = p.b = 0.0;
+  Vector y(0.5, 1.9);
+  int evaluations = 0;
+  Sqp sqp;
+  REQUIRE(sqp.solve(p, y, kLower, kUpper, newton, evaluations) ==
+          ergohand::detail::SqpResult::Converged);
+  CHECK(y.norm() == Approx(2.0).epsilon(1e-8));
 }
 
 TEST_CASE("SQP honours its evaluation budget and reports a failed evaluation", "[sqp]") {

@@ -330,6 +330,27 @@ void point_jacobian(const ArmFrames<Scalar>& frames, Segment s,
   }
 }
 
+/// Second derivative of wᵀ p(q) for the point p = `B_p` fixed to segment `s`, from its
+/// Jacobian `J` (point_jacobian at the same frames and point). For revolute joints
+/// ∂²p/∂q_i∂q_j = ω_a × J_b with a = min(i, j), b = max(i, j), so
+/// H(i, j) = J_b · (w × ω_a) for the joints that move s, 0 for the others (docs/model.md §6).
+/// Real-time: yes.
+template <typename Scalar>
+void point_hessian(const ArmFrames<Scalar>& frames, Segment s, const PointJacobian<Scalar>& J,
+                   const detail::NonDeduced_t<Vector3<Scalar>>& w,
+                   JointMatrix<Scalar>& H) noexcept {
+  const int n = joints_moving(s);
+  H.setZero();
+  for (int a = 0; a < n; ++a) {
+    const Vector3<Scalar> v = w.cross(frames.axis[static_cast<std::size_t>(a)]);
+    for (int b = a; b < n; ++b) {
+      const Scalar h = J.col(b).dot(v);
+      H(a, b) = h;
+      H(b, a) = h;
+    }
+  }
+}
+
 /// Geometric Jacobian of a segment frame: rows 0–2 the velocity of the point `B_p` fixed to
 /// the segment, rows 3–5 the segment's angular velocity, both in B.
 /// Real-time: yes.

@@ -199,6 +199,46 @@ class ProblemEvaluator {
   [[nodiscard]] const Vector3<Scalar>& object_position() const noexcept { return object_; }
   [[nodiscard]] const Vector3<Scalar>& elbow_position() const noexcept { return elbow_; }
 
+  /// The Hessian ∇²(f + λ_h h + Σ_i λ_i c_i) [q] at the evaluated posture, for the equality
+  /// multiplier `lambda_equality` (ignored without an equality) and the first
+  /// num_inequalities() entries of `lambda`: f's diagonal, the second derivatives of the
+  /// object and elbow points weighted by the multipliers (point_hessian), and the
+  /// Gauss–Newton part of the distance rows. Real-time: yes.
+  void lagrangian_hessian(Scalar lambda_equality,
+                          const Eigen::Matrix<Scalar, kMaxInequalities, 1>& lambda,
+                          JointMatrix<Scalar>& H) const noexcept {
+    const HandoverProblem<Scalar>& p = problem();
+    const JointVector<Scalar>& w = p.impairment.w;
+    const JointVector<Scalar> healthy = JointVector<Scalar>::Ones() - w;
+    H = (Scalar(2) * (w.cwiseAbs2() + p.terms.alpha * healthy.cwiseAbs2())).asDiagonal();
+    // Each constraint is a function of one point x: Σ λ ∇²c = Jᵀ(Σ λ ∂²c/∂x²)J + Σ_k w_k ∇²x_k
+    // with the weights w = Σ λ ∂c/∂x.
+    const int nf = p.task.region.size();
+    Vector3<Scalar> w_object = Vector3<Scalar>::Zero(), w_elbow = Vector3<Scalar>::Zero();
+    for (int i = 0; i < nf; ++i) w_object += lambda(i) * p.task.region.normal(i);
+    if (p.task.equality) w_object(static_cast<int>(p.task.equality->axis)) += lambda_equality;
+    // c = (d² − ‖x_xy‖²) s, s = 1/(2 max(d, 5 cm)): ∂c/∂x = −2s x_xy, ∂²c/∂x² = −2s P_xy.
+    const auto distance = [&H](Scalar l, const Vector3<Scalar>& x, const PointJacobian<Scalar>& J,
+                               Scalar d, Vector3<Scalar>& weight) {
+      if (l == Scalar(0)) return;
+      using std::max;
+      const Scalar k = -l / max(d, Scalar(0.05));
+      H.noalias() += k * (J.template topRows<2>().transpose() * J.template topRows<2>());
+      weight += k * Vector3<Scalar>(x.x(), x.y(), Scalar(0));
+    };
+    distance(lambda(nf), object_, J_object_, p.task.d_safe, w_object);
+    distance(lambda(nf + 1), elbow_, J_elbow_, p.task.d_elbow, w_elbow);
+    JointMatrix<Scalar> point;
+    if (!w_object.isZero(Scalar(0))) {
+      point_hessian(frames_, Segment::Hand, J_object_, w_object, point);
+      H += point;
+    }
+    if (!w_elbow.isZero(Scalar(0))) {
+      point_hessian(frames_, Segment::UpperArm, J_elbow_, w_elbow, point);
+      H += point;
+    }
+  }
+
   /// Every constraint at q in natural units, with the largest violation.
   void summarize(const JointVector<Scalar>& q, ConstraintSummary<Scalar>& out) noexcept {
     evaluate(q);

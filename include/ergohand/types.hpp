@@ -30,6 +30,9 @@ using Isometry3 = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
 /// Linear (3 × 8) Jacobian of a point with respect to q.
 template <typename Scalar>
 using PointJacobian = Eigen::Matrix<Scalar, 3, kNumJoints>;
+/// 8 × 8 matrix over the joints (a Hessian with respect to q).
+template <typename Scalar>
+using JointMatrix = Eigen::Matrix<Scalar, kNumJoints, kNumJoints>;
 /// Geometric (6 × 8) Jacobian: rows 0–2 linear velocity, rows 3–5 angular velocity, both in B.
 template <typename Scalar>
 using FrameJacobian = Eigen::Matrix<Scalar, 6, kNumJoints>;

@@ -248,16 +248,20 @@ class OptimizerEngine {
                           i == 0 ? SolvePath::Slsqp : SolvePath::SlsqpRestart));
   }
 
-  /// The SQP from q0 (a cold solve: with B = I), ranked; the Hessian of the best is kept.
+  /// The SQP from q0 (a cold solve: with B = I and BFGS; a warm one: with Newton steps from
+  /// the kept B), ranked; the Hessian of the best is kept.
   LocalRun sqp_from(Search& s, const JointVectord& q0, SolvePath path) noexcept {
     if (!s.warm) sqp_.reset_hessian();
-    LocalRun a = run_sqp(q0, path);
+    LocalRun a = run_sqp(q0, path, s.warm != nullptr);
     if (better(a, s.best)) s.best_hessian = sqp_.hessian();
     consider(s, a);
     return a;
   }
 
-  LocalRun run_sqp(const JointVectord& start, SolvePath path) noexcept {
+  /// Newton steps (the exact Hessian of the Lagrangian) for warm re-solves, which start near
+  /// an optimum; BFGS for cold starts, from which Newton found worse local optima more often
+  /// (docs/optimisation.md §2).
+  LocalRun run_sqp(const JointVectord& start, SolvePath path, bool newton) noexcept {
     SolveContext& c = ctx_;
     LocalRun a;
     a.path = path;
@@ -265,6 +269,7 @@ class OptimizerEngine {
     SqpSettings settings;
     settings.xtol_rel = options_.xtol_rel;
     settings.constraint_tolerance = options_.constraint_tolerance;
+    settings.newton = newton;
     settings.max_evaluations =
         std::min({options_.max_evaluations - c.evaluations, options_.max_evaluations_per_attempt,
                   path == SolvePath::SqpRestart ? options_.max_evaluations_per_restart

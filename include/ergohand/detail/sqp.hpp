@@ -11,6 +11,8 @@
 /// solution with a backtracking line search on the ℓ1 merit function f + μ(‖h‖₁ + ‖c⁺‖₁),
 /// and updates the Hessian approximation B by damped BFGS (Powell 1978), and with it an
 /// inverse factor W (W Wᵀ = B⁻¹) that the QP starts from, so that no iteration factorises B.
+/// With SqpSettings::newton and a problem that provides the Lagrangian's Hessian, B is that
+/// Hessian instead whenever it is positive definite (BFGS otherwise).
 /// Iterates stay inside the bounds. A start from which the constraints cannot be reached is given
 /// up early (QpInfeasible, Stalled) rather than after the whole budget: the caller has other
 /// starts. No allocation. Real-time: yes (bounded by the evaluation budget).
@@ -21,6 +23,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 namespace ergohand::detail {
 
@@ -28,6 +32,9 @@ struct SqpSettings {
   double xtol_rel{1e-9};  ///< stop when the step ‖d‖∞ ≤ xtol_rel · max(1, ‖y‖∞)
   double constraint_tolerance{1e-9};  ///< … and every constraint is violated by at most this
   int max_evaluations{100};
+  /// Newton steps: B is the problem's Hessian of the Lagrangian at each new point (with the
+  /// last QP's multipliers) instead of the BFGS update, when the problem provides it.
+  bool newton{false};
 };
 
 enum class SqpResult {
@@ -47,6 +54,9 @@ enum class SqpResult {
 ///   int num_equalities() const; int num_inequalities() const
 ///   double equality(int i) const;   Vector equality_gradient(int i) const
 ///   double inequality(int i) const; Vector inequality_gradient(int i) const   (c_i ≤ 0)
+/// and, for SqpSettings::newton,
+///   void lagrangian_hessian(const Values& u, Matrix& H) const
+///     H = ∇²(f − Σ_i u_i h_i + Σ_i u_{me+i} c_i) at the evaluated point
 template <int N, int MaxEqualities, int MaxInequalities>
 class Sqp {
  public:
@@ -56,14 +66,31 @@ class Sqp {
   static constexpr int kMaxRows = MaxEqualities + MaxInequalities + 2 * N;
   using Qp = DenseQp<N, kMaxRows>;
 
+ private:
+  template <typename P, typename = void>
+  struct HasHessian : std::false_type {};
+  template <typename P>
+  struct HasHessian<P, std::void_t<decltype(std::declval<const P&>().lagrangian_hessian(
+                           std::declval<const typename Qp::Values&>(), std::declval<Matrix&>()))>>
+      : std::true_type {};
+
+ public:
   /// B, the Hessian model of the Lagrangian; kept from one solve to the next.
   [[nodiscard]] const Matrix& hessian() const noexcept { return B_; }
   /// W with W Wᵀ = B⁻¹ as the last run left it: the start of each QP (for tests).
   [[nodiscard]] const Matrix& inverse_factor() const noexcept { return W_; }
   /// Also forgets the QP's last active set, so that a run after a reset does not depend on
   /// the runs before it (the QPs within a run start from the active set of the one before).
-  void reset_hessian(const Matrix& B = Matrix::Identity()) noexcept {
+  void reset_hessian(const Matrix& B) noexcept {
     B_ = B;
+    factor_current_ = false;
+    qp_.forget_active_set();
+  }
+  /// B = I (a cold start), whose factor W = I needs no factorisation.
+  void reset_hessian() noexcept {
+    B_.setIdentity();
+    W_.setIdentity();
+    factor_current_ = true;
     qp_.forget_active_set();
   }
 
@@ -78,9 +105,11 @@ class Sqp {
       return p.evaluate(at);
     };
     if (!evaluate(y)) return SqpResult::NumericFailure;
-    // W from B afresh once per run (B not positive definite: the QP would have no solution);
-    // the updates below keep it, so rounding cannot drift further than one run's updates.
-    if (!Qp::inverse_cholesky_transpose(B_, W_)) return SqpResult::QpInfeasible;
+    // W from B afresh once per run, unless B was just reset to I (B not positive definite:
+    // the QP would have no solution); the updates below keep it, so rounding cannot drift
+    // further than one run's updates.
+    if (!factor_current_ && !Qp::inverse_cholesky_transpose(B_, W_)) return SqpResult::QpInfeasible;
+    factor_current_ = false;
     const int me = p.num_equalities(), mi = p.num_inequalities();
     double mu = 1.0;
     int unrelaxable = 0, checkpoint = 0;
@@ -157,7 +186,17 @@ class Sqp {
         alpha *= 0.5;
         if (alpha < 1e-10) return SqpResult::LineSearchFailed;
       }
-      bfgs_update(p, g, y_new - y, me, mi);
+      // Newton: the Lagrangian's Hessian at the new point with this QP's multipliers, when it
+      // is positive definite (the QP needs that); else, and without newton, the BFGS update.
+      bool exact = false;
+      if constexpr (HasHessian<Problem>::value) {
+        if (settings.newton) {
+          p.lagrangian_hessian(u_, hessian_);
+          exact = Qp::inverse_cholesky_transpose(hessian_, W_);  // W_ untouched on failure
+          if (exact) B_ = hessian_;
+        }
+      }
+      if (!exact) bfgs_update(p, g, y_new - y, me, mi);
       y = y_new;
       if (evaluations >= settings.max_evaluations) return SqpResult::MaxEvaluations;
     }
@@ -277,7 +316,9 @@ class Sqp {
 
   Matrix B_{Matrix::Identity()};
   Matrix W_{Matrix::Identity()};  ///< W Wᵀ = B⁻¹, the QP's start (set from B by each run)
-  double tau_{0.0};               ///< relaxation of the last step (0: the plain QP)
+  Matrix hessian_{Matrix::Identity()};  ///< the problem's Hessian of the Lagrangian (newton)
+  bool factor_current_{true};           ///< W_ is B_'s factor without drift (after reset_hessian())
+  double tau_{0.0};                     ///< relaxation of the last step (0: the plain QP)
   Qp qp_{warm_qp()};
   ElasticQp elastic_qp_{};
   typename ElasticQp::Rows elastic_A_{};

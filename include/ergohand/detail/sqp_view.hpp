@@ -38,6 +38,18 @@ struct SqpView {
   [[nodiscard]] JointVectord inequality_gradient(int i) const noexcept {
     return c.eval.inequality_jacobian().row(i).transpose().cwiseQuotient(c.scale);
   }
+  /// ∇²_y of the SQP's Lagrangian f − u_h h + Σ u_i c_i with the QP's multipliers `u`
+  /// ([equality; inequalities]) at the evaluated point: diag(1/s) ∇²_q diag(1/s).
+  template <typename Multipliers>
+  void lagrangian_hessian(const Multipliers& u, JointMatrix<double>& H) const noexcept {
+    using Lambda = Eigen::Matrix<double, ProblemEvaluator<double>::kMaxInequalities, 1>;
+    const int me = num_equalities(), mi = num_inequalities();
+    Lambda lambda = Lambda::Zero();
+    lambda.head(mi) = u.segment(me, mi);
+    c.eval.lagrangian_hessian(me > 0 ? -u(0) : 0.0, lambda, H);
+    const JointVectord inverse_scale = c.scale.cwiseInverse();
+    H = inverse_scale.asDiagonal() * H * inverse_scale.asDiagonal();
+  }
 };
 
 /// The SQP's result in the strategy's terms; a run that stopped early because the time
