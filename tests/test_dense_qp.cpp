@@ -144,6 +144,18 @@ RandomQp with_box_rows(const RandomQp& q, const Vector& lower, const Vector& upp
   return r;
 }
 
+/// Two solves of q, `a` the reference: the same result and, when optimal, the same minimiser
+/// and multipliers (to rounding). Returns whether both were optimal.
+bool same_solve(const RandomQp& q, Qp::Result r_a, const Vector& x_a, const Qp::Values& u_a,
+                Qp::Result r_b, const Vector& x_b, const Qp::Values& u_b) {
+  REQUIRE(r_b == r_a);
+  if (r_a != Qp::Result::Optimal) return false;
+  const double scale = 1.0 + q.g.cwiseAbs().maxCoeff();
+  CHECK((x_b - x_a).cwiseAbs().maxCoeff() <= 1e-10 * scale);
+  CHECK((u_b - u_a).cwiseAbs().maxCoeff() <= 1e-8 * scale * (1.0 + u_a.norm()));
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("simple bounds give the solution and multipliers of the same bounds as unit rows",
@@ -206,12 +218,7 @@ TEST_CASE("an inverse factor of G gives the solution and multipliers of G", "[de
     const auto r_g = with_g.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_g, u_g);
     const auto r_w =
         factored.solve_factored(W, q.g, q.A, q.b, q.equalities, lower, upper, x_w, u_w);
-    REQUIRE(r_w == r_g);
-    if (r_g != Qp::Result::Optimal) continue;
-    ++optimal;
-    const double scale = 1.0 + q.g.cwiseAbs().maxCoeff();
-    CHECK((x_w - x_g).cwiseAbs().maxCoeff() <= 1e-10 * scale);
-    CHECK((u_w - u_g).cwiseAbs().maxCoeff() <= 1e-8 * scale * (1.0 + u_g.norm()));
+    if (same_solve(q, r_g, x_g, u_g, r_w, x_w, u_w)) ++optimal;
   }
   CHECK(optimal > 500);
 }
@@ -240,12 +247,8 @@ TEST_CASE("a warm-started QP gives the cold solution and multipliers with fewer 
     Qp::Values u_warm, u_cold;
     const auto r_cold = cold.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_cold, u_cold);
     const auto r_warm = warm.solve(q.G, q.g, q.A, q.b, q.equalities, lower, upper, x_warm, u_warm);
-    REQUIRE(r_warm == r_cold);
-    if (r_cold != Qp::Result::Optimal) continue;
+    if (!same_solve(q, r_cold, x_cold, u_cold, r_warm, x_warm, u_warm)) continue;
     ++compared;
-    const double scale = 1.0 + q.g.cwiseAbs().maxCoeff();
-    CHECK((x_warm - x_cold).cwiseAbs().maxCoeff() <= 1e-10 * scale);
-    CHECK((u_warm - u_cold).cwiseAbs().maxCoeff() <= 1e-8 * scale * (1.0 + u_cold.norm()));
     warm_changes += warm.last_changes();
     cold_changes += cold.last_changes();
     fewer += warm.last_changes() < cold.last_changes() ? 1 : 0;

@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Tests of problem.hpp: the evaluator's values and gradients, the constraint summary, and the
 // validation of whole problems.
+#include <ergohand/detail/sqp_view.hpp>
 #include <ergohand/problem.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/finite_difference.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <limits>
 #include <random>
 
@@ -105,6 +107,43 @@ TEST_CASE("the Lagrangian's Hessian matches central differences of its gradient"
       CHECK((H - Hn).cwiseAbs().maxCoeff() <= 1e-6 * (1.0 + Hn.cwiseAbs().maxCoeff()));
       CHECK(H.isApprox(H.transpose()));
     }
+  }
+}
+
+TEST_CASE("the SQP's Hessian in the scaled variable matches central differences, its signs too",
+          "[problem]") {
+  // detail::SqpView gives the SQP ∇²_y(f − u_h h + Σ u_i c_i), y = s ⊙ q, with the QP's
+  // multipliers u = [equality; inequalities]: against central differences in y of the
+  // gradient the SQP forms from the view's own gradients.
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<double> angle(-1.0, 1.0), multiplier(-2.0, 2.0), scale(0.3, 3.0);
+  HandoverProblemd p = paper_like_problem<double>();
+  p.task.d_safe = 0.3;
+  p.task.d_elbow = 0.2;
+  detail::SolveContext c;
+  c.eval.reset(p);
+  c.deadline = detail::SolveContext::Clock::now() + std::chrono::hours(1);
+  for (int i = 0; i < kNumJoints; ++i) c.scale(i) = scale(rng);
+  detail::SqpView view{c};
+  const int me = view.num_equalities(), mi = view.num_inequalities();
+  REQUIRE(me == 1);
+  for (int trial = 0; trial < 10; ++trial) {
+    JointVectord y;
+    for (int i = 0; i < kNumJoints; ++i) y(i) = angle(rng) * c.scale(i);
+    Eigen::VectorXd u(me + mi);
+    for (int i = 0; i < me + mi; ++i) u(i) = multiplier(rng);
+    const auto gradient = [&](const JointVectord& at) -> JointVectord {
+      REQUIRE(view.evaluate(at));
+      JointVectord g = view.gradient() - u(0) * view.equality_gradient(0);
+      for (int i = 0; i < mi; ++i) g += u(me + i) * view.inequality_gradient(i);
+      return g;
+    };
+    const JointMatrix<double> Hn = test::numeric_jacobian<kNumJoints>(gradient, y);
+    REQUIRE(view.evaluate(y));
+    JointMatrix<double> H;
+    view.lagrangian_hessian(u, H);
+    CAPTURE(trial);
+    CHECK((H - Hn).cwiseAbs().maxCoeff() <= 1e-6 * (1.0 + Hn.cwiseAbs().maxCoeff()));
   }
 }
 
