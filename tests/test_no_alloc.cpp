@@ -103,6 +103,9 @@ TEST_CASE("a solve allocates nothing in ergohand's code once the structure is re
   });
   CHECK(warm.ok());
   CHECK(cold.ok());
+  // The warm solve took a step (the start and one accepted point): the Newton path, which
+  // evaluates the Lagrangian's Hessian after each accepted step, ran.
+  CHECK(warm.evaluations >= 2);
   CHECK(eigen == 0);
   CHECK(news == 0);
 }
