@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Tests of costs.hpp: the nominal posture, the compensation cost Ψ and the objective f, with
-// their analytic gradients against central finite differences.
+// their analytic gradients (and f's Hessian) against central finite differences.
 #include <ergohand/costs.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/finite_difference.hpp"
@@ -147,6 +147,15 @@ TEMPLATE_TEST_CASE("objective matches its formula and its gradient", "[costs]", 
     const JointVector<S> ga =
         S(2) * (Wm * Wm * (q - t.q_measured) + t.alpha * IW * IW * (q - t.q_nominal));
     CHECK_THAT(g, IsApprox(ga, 10 * rel_tol<S>()));
+    // The Hessian: the Jacobian of the analytic gradient, diagonal.
+    const auto grad = [&](const JointVector<S>& x) {
+      JointVector<S> gx;
+      (void)objective(W, t, x, &gx);
+      return gx;
+    };
+    const Mat Hn = ergohand::test::numeric_jacobian<kNumJoints>(grad, q);
+    const Mat H = objective_hessian_diagonal(W, t).asDiagonal();
+    CHECK(max_abs_diff(H, Hn) <= ergohand::test::derivative_tolerance<S>() * (1 + Hn.norm()));
   }
 }
 

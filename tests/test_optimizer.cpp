@@ -282,6 +282,20 @@ TEST_CASE("warm starts track a moving user", "[optimizer][warm]") {
     CHECK(warm.evaluations < recold.evaluations);
     // Same local optimum as a fresh solve in nearly all cases; never far from it.
     CHECK(warm.objective <= recold.objective * 1.05 + 1e-9);
+    // The report (kept from the run's last scoring) is the one a fresh evaluator gives.
+    ProblemEvaluator<double> fresh;
+    fresh.reset(p);
+    ConstraintSummary<double> summary;
+    fresh.summarize(warm.q, summary);
+    REQUIRE(warm.constraints.count == summary.count);
+    CHECK(warm.constraints.max_violation == summary.max_violation);
+    CHECK(warm.objective == fresh.objective_value());
+    for (int i = 0; i < summary.count; ++i) {
+      const auto& a = warm.constraints.reports[static_cast<std::size_t>(i)];
+      const auto& b = summary.reports[static_cast<std::size_t>(i)];
+      CHECK((a.kind == b.kind && a.index == b.index && a.value == b.value && a.limit == b.limit &&
+             a.margin == b.margin));
+    }
   }
 }
 

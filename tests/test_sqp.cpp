@@ -21,6 +21,7 @@ struct Circle {
   bool outside{false};  ///< the constraint is y0² + y1² ≥ r² instead
   Vector y{Vector::Zero()};
   int evaluations{0};
+  mutable int gradients{0};  ///< calls of gradient(): one per QP the SQP builds
 
   bool evaluate(const Vector& at) {
     y = at;
@@ -28,7 +29,10 @@ struct Circle {
     return true;
   }
   [[nodiscard]] double value() const { return std::pow(y(0) - a, 2) + std::pow(y(1) - b, 2); }
-  [[nodiscard]] Vector gradient() const { return Vector(2 * (y(0) - a), 2 * (y(1) - b)); }
+  [[nodiscard]] Vector gradient() const {
+    ++gradients;
+    return Vector(2 * (y(0) - a), 2 * (y(1) - b));
+  }
   [[nodiscard]] int num_equalities() const { return with_equality ? 1 : 0; }
   [[nodiscard]] int num_inequalities() const { return 1; }
   [[nodiscard]] double equality(int) const { return y(0) - y(1); }
@@ -46,6 +50,29 @@ struct CircleWithHessian : Circle {
   void lagrangian_hessian(const Values& u, Sqp::Matrix& H) const {
     const double u_c = u(num_equalities());
     H = (2.0 + (outside ? -2.0 : 2.0) * u_c) * Sqp::Matrix::Identity();
+  }
+};
+
+/// min (y1 − 1)² − y0² s.t. y0 = 1/2: the Hessian of the Lagrangian diag(−2, 2) is
+/// indefinite, its reduced Hessian (along y1, the equality's tangent) is 2 > 0; the minimum
+/// is (1/2, 1).
+struct Saddle {
+  Vector y{Vector::Zero()};
+  bool evaluate(const Vector& at) {
+    y = at;
+    return true;
+  }
+  [[nodiscard]] double value() const { return std::pow(y(1) - 1.0, 2) - y(0) * y(0); }
+  [[nodiscard]] Vector gradient() const { return Vector(-2.0 * y(0), 2.0 * (y(1) - 1.0)); }
+  [[nodiscard]] int num_equalities() const { return 1; }
+  [[nodiscard]] int num_inequalities() const { return 0; }
+  [[nodiscard]] double equality(int) const { return y(0) - 0.5; }
+  [[nodiscard]] Vector equality_gradient(int) const { return Vector(1.0, 0.0); }
+  [[nodiscard]] double inequality(int) const { return 0.0; }
+  [[nodiscard]] Vector inequality_gradient(int) const { return Vector::Zero(); }
+  template <typename Values>
+  void lagrangian_hessian(const Values&, Sqp::Matrix& H) const {
+    H = Vector(-2.0, 2.0).asDiagonal();
   }
 };
 
@@ -179,6 +206,59 @@ TEST_CASE("Newton steps with the problem's Hessian: the same minimum in fewer ev
   REQUIRE(sqp.solve(p, y, kLower, kUpper, newton, evaluations) ==
           ergohand::detail::SqpResult::Converged);
   CHECK(y.norm() == Approx(2.0).epsilon(1e-8));
+}
+
+TEST_CASE("an indefinite Hessian of the Lagrangian is convexified on the active constraints",
+          "[sqp]") {
+  // H + ρ â âᵀ with the equality's unit normal â = e0: ρ = 1 leaves diag(−1, 2), ρ = 100
+  // gives diag(98, 2), and the Newton step along y1 is the exact one.
+  ergohand::detail::SqpSettings newton;
+  newton.newton = true;
+  Saddle p;
+  Vector y(0.0, 0.0);
+  int evaluations = 0;
+  Sqp sqp;
+  REQUIRE(sqp.solve(p, y, kLower, kUpper, newton, evaluations) ==
+          ergohand::detail::SqpResult::Converged);
+  CHECK((y - Vector(0.5, 1.0)).cwiseAbs().maxCoeff() <= 1e-12);
+  CHECK(sqp.hessian()(0, 0) == Approx(98.0));
+  CHECK(sqp.hessian()(1, 1) == Approx(2.0));
+  CHECK(sqp.hessian()(0, 1) == 0.0);
+  // B = I, then the two exact steps (y1 overshoots to 2 with B = I, then lands on 1): the
+  // third evaluation is the minimum. BFGS needs more.
+  CHECK(evaluations == 3);
+  Vector y_bfgs(0.0, 0.0);
+  int bfgs = 0;
+  Sqp quasi_newton;
+  REQUIRE(quasi_newton.solve(p, y_bfgs, kLower, kUpper, {}, bfgs) ==
+          ergohand::detail::SqpResult::Converged);
+  CHECK((y_bfgs - Vector(0.5, 1.0)).norm() <= 1e-8);
+  CHECK(evaluations < bfgs);
+}
+
+TEST_CASE("a Newton run stops when its quadratic rate puts the next step below xtol_rel", "[sqp]") {
+  // The same run with the confirming QP (predicted_stop off) ends at the same point: the
+  // rule skips a QP, never an evaluation.
+  ergohand::detail::SqpSettings predicted;
+  predicted.newton = true;
+  ergohand::detail::SqpSettings confirmed = predicted;
+  confirmed.predicted_stop = false;
+  for (const Vector& start : {Vector(0.1, -0.3), Vector(-0.5, 0.2), Vector(0.9, 0.9)}) {
+    CircleWithHessian a, b;
+    Vector ya = start, yb = start;
+    int ea = 0, eb = 0;
+    Sqp sa, sb;
+    REQUIRE(sa.solve(a, ya, kLower, kUpper, predicted, ea) ==
+            ergohand::detail::SqpResult::Converged);
+    REQUIRE(sb.solve(b, yb, kLower, kUpper, confirmed, eb) ==
+            ergohand::detail::SqpResult::Converged);
+    CAPTURE(start.transpose(), ea, eb, a.gradients, b.gradients);
+    CHECK(ea == eb);
+    CHECK(a.gradients == b.gradients - 1);
+    CHECK(ya == yb);
+    CHECK(ya.norm() == Approx(1.0).epsilon(1e-12));
+    CHECK(std::abs(ya(0) - 2.0 * ya(1)) <= 1e-12);  // on the ray to the target (2, 1)
+  }
 }
 
 TEST_CASE("SQP honours its evaluation budget and reports a failed evaluation", "[sqp]") {

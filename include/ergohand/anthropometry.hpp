@@ -6,6 +6,8 @@
 
 #include <ergohand/types.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace ergohand {
@@ -73,7 +75,12 @@ template <typename Scalar>
   using L = AnthropometryLimits;
   const auto vec = [](const char* name, const Vector3<Scalar>& v) -> Validation {
     if (!all_finite(v)) return {name, "must be finite"};
-    const Scalar n = v.stableNorm();  // no overflow for the 1e200 m arm
+    // Scaled by the largest component: no overflow for the 1e200 m arm (and cheaper than
+    // stableNorm, which solve() pays on every call).
+    using std::abs;
+    using std::max;
+    const Scalar big = max(max(abs(v.x()), abs(v.y())), abs(v.z()));
+    const Scalar n = big > Scalar(0) ? big * (v / big).norm() : Scalar(0);
     if (!(n > Scalar(0))) return {name, "length must be positive"};
     if (n > Scalar(L::kMaxSegmentLength)) {
       std::ostringstream os;
@@ -82,10 +89,9 @@ template <typename Scalar>
     }
     return {};
   };
-  for (const auto& check : {vec("shoulder_from_l5", a.shoulder_from_l5),
-                            vec("elbow_from_shoulder", a.elbow_from_shoulder),
-                            vec("wrist_from_elbow", a.wrist_from_elbow)})
-    if (!check) return check;
+  if (Validation v = vec("shoulder_from_l5", a.shoulder_from_l5); !v) return v;
+  if (Validation v = vec("elbow_from_shoulder", a.elbow_from_shoulder); !v) return v;
+  if (Validation v = vec("wrist_from_elbow", a.wrist_from_elbow); !v) return v;
   const Scalar y = a.shoulder_from_l5.y();
   if ((side == Side::Right && !(y < Scalar(0))) || (side == Side::Left && !(y > Scalar(0)))) {
     std::ostringstream os;

@@ -53,4 +53,13 @@ template <typename Scalar>
   return rm.squaredNorm() + t.alpha * rn.squaredNorm();
 }
 
+/// The diagonal of f's Hessian, `∂²f/∂q_i² = 2(w_i² + α(1 − w_i)²)` (f is a sum of squares of
+/// the single joints, so its Hessian is this diagonal, constant in q).
+/// Real-time: yes.
+template <typename Scalar>
+[[nodiscard]] JointVector<Scalar> objective_hessian_diagonal(
+    const Impairment<Scalar>& W, const ObjectiveTerms<Scalar>& t) noexcept {
+  return Scalar(2) * (W.w.cwiseAbs2() + t.alpha * W.healthy().cwiseAbs2());
+}
+
 }  // namespace ergohand

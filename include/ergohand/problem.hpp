@@ -208,9 +208,7 @@ class ProblemEvaluator {
                           const Eigen::Matrix<Scalar, kMaxInequalities, 1>& lambda,
                           JointMatrix<Scalar>& H) const noexcept {
     const HandoverProblem<Scalar>& p = problem();
-    const JointVector<Scalar>& w = p.impairment.w;
-    const JointVector<Scalar> healthy = JointVector<Scalar>::Ones() - w;
-    H = (Scalar(2) * (w.cwiseAbs2() + p.terms.alpha * healthy.cwiseAbs2())).asDiagonal();
+    H = objective_hessian_diagonal(p.impairment, p.terms).asDiagonal();
     // Each constraint is a function of one point x: Σ λ ∇²c = Jᵀ(Σ λ ∂²c/∂x²)J + Σ_k w_k ∇²x_k
     // with the weights w = Σ λ ∂c/∂x.
     const int nf = p.task.region.size();

@@ -8,6 +8,7 @@
 /// compilation"). Needs NLopt.
 #pragma once
 
+#include <ergohand/costs.hpp>
 #include <ergohand/detail/assert.hpp>
 #include <ergohand/detail/local_run.hpp>
 #include <ergohand/detail/nlopt_backend.hpp>
@@ -49,11 +50,7 @@ class OptimizerEngine {
       sol.status = Status::SolverFailure;
       return sol;
     }
-    if (!prepare(problem, warm, t0)) {
-      sol.status = Status::SolverFailure;
-      sol.validation = {"options", "NLopt rejected the problem set-up"};
-      return finish(sol, LocalRun{}, problem, t0);
-    }
+    prepare(problem, warm, t0);
     // The problem is non-convex (kinematic branches give several local optima), so a cold
     // solve searches from several starts; a warm solve trusts its start and falls back only
     // when it finds nothing feasible (docs/optimisation.md §2, the table of stages).
@@ -66,6 +63,11 @@ class OptimizerEngine {
     const bool cold_auglag = !warm && options_.cold_auglag && !budget_exhausted();
     if (cold_auglag) auglag_then_polish(s);
     run_fallbacks(s, cold_auglag);
+    if (nlopt_state_ == NloptState::Rejected) {
+      sol.status = Status::SolverFailure;
+      sol.validation = {"options", "NLopt rejected the problem set-up"};
+      return finish(sol, LocalRun{}, problem, t0);
+    }
     sol.status = classify(s.best);
     return finish(sol, s.best, problem, t0);
   }
@@ -96,14 +98,13 @@ class OptimizerEngine {
   }
 
   /// Binds the evaluator, sets the scaling y = s ⊙ q with s_i = √(∂²f/∂q_i²)
-  /// (docs/optimisation.md §2), resets the budgets and configures NLopt.
-  bool prepare(const HandoverProblemd& problem, const JointVectord* warm,
+  /// (docs/optimisation.md §2) and resets the budgets. NLopt is configured by the first run
+  /// that needs it (most solves need none).
+  void prepare(const HandoverProblemd& problem, const JointVectord* warm,
                Clock::time_point t0) noexcept {
     SolveContext& c = ctx_;
     c.eval.reset(problem);
-    const JointVectord& w = problem.impairment.w;
-    const JointVectord healthy = JointVectord::Ones() - w;
-    c.scale = (2.0 * (w.cwiseAbs2() + problem.terms.alpha * healthy.cwiseAbs2())).cwiseSqrt();
+    c.scale = objective_hessian_diagonal(problem.impairment, problem.terms).cwiseSqrt();
     // The kept SQP Hessian lives in y: it is meaningless after a cold start or a new scaling.
     if (!warm || c.scale != sqp_scale_) sqp_.reset_hessian();
     sqp_scale_ = c.scale;
@@ -111,7 +112,8 @@ class OptimizerEngine {
     c.attempts = 0;
     c.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                           std::chrono::duration<double>(options_.max_time_s));
-    return nlopt_.configure(options_);
+    nlopt_state_ = NloptState::Unconfigured;
+    summary_current_ = false;
   }
 
   // --- The stages of a solve ---------------------------------------------------------------
@@ -120,7 +122,8 @@ class OptimizerEngine {
   /// own_sqp off, NLopt SLSQP instead.
   void run_starts(Search& s) noexcept {
     std::array<LocalRun, 2> first{};  // the SQP runs from q_m and q_n
-    for (int i = 0; i < s.num_starts && !budget_exhausted(); ++i) {
+    // (Start 0's run checks the budget itself: out_of_budget.)
+    for (int i = 0; i < s.num_starts && (i == 0 || !budget_exhausted()); ++i) {
       // The midpoint of q_m and q_n is skipped when both led to the same optimum: it lies in
       // that basin too in practice (docs/optimisation.md §2).
       if (i == 2 && succeeded(first[0]) && succeeded(first[1]) &&
@@ -237,6 +240,12 @@ class OptimizerEngine {
     const int evals_left =
         std::min(options_.max_evaluations - c.evaluations, options_.max_evaluations_per_attempt);
     if (out_of_budget(a, evals_left)) return a;
+    if (nlopt_state_ == NloptState::Unconfigured)
+      nlopt_state_ = nlopt_.configure(options_) ? NloptState::Configured : NloptState::Rejected;
+    if (nlopt_state_ == NloptState::Rejected) {  // the solve reports it (solve())
+      score(a);
+      return a;
+    }
     ++c.attempts;
     a.outcome = nlopt_.run(method, a.q, evals_left, c.time_left());
     score(a);
@@ -283,7 +292,7 @@ class OptimizerEngine {
     int evaluations = 0;
     const SqpResult r = sqp_.solve(view, y, lower, upper, settings, evaluations);
     a.q = c.clamp(c.unscaled(y.data()));
-    a.outcome = sqp_outcome(r, c.time_left() <= 0.0);
+    a.outcome = sqp_outcome(r, r != SqpResult::Converged && c.time_left() <= 0.0);
     // A failed run leaves no trustworthy curvature for the next solve.
     if (r != SqpResult::Converged) sqp_.reset_hessian();
     score(a);
@@ -293,6 +302,8 @@ class OptimizerEngine {
   /// The library's own verdict on a posture (NLopt 2.7.1's success codes are not trusted).
   void score(LocalRun& a) noexcept {
     ctx_.eval.summarize(a.q, summary_);
+    summary_q_ = a.q;
+    summary_current_ = true;
     a.violation = summary_.max_violation;
     a.objective = ctx_.eval.objective_value();
     if (!std::isfinite(a.objective)) a.violation = std::numeric_limits<double>::infinity();
@@ -303,7 +314,12 @@ class OptimizerEngine {
     SolveContext& c = ctx_;
     sol.path = best.path;
     sol.q = best.q;
-    c.eval.summarize(best.q, sol.constraints);
+    if (summary_current_ && best.q == summary_q_) {  // scored last (a warm solve's one run)
+      c.eval.evaluate(best.q);                       // cached: the evaluator is still there
+      sol.constraints = summary_;
+    } else {
+      c.eval.summarize(best.q, sol.constraints);
+    }
     sol.max_violation = sol.constraints.max_violation;
     sol.objective = c.eval.objective_value();
     sol.psi = compensation_cost(p.impairment, best.q, p.terms.q_nominal);
@@ -323,12 +339,18 @@ class OptimizerEngine {
     return sol;
   }
 
+  /// Whether NLopt holds this solve's problem set-up.
+  enum class NloptState { Unconfigured, Configured, Rejected };
+
   SolverOptions options_;  ///< those of the solve that runs
+  NloptState nlopt_state_{NloptState::Unconfigured};
   SolveContext ctx_{};
   NloptBackend nlopt_{ctx_};
   SqpSolver sqp_{};
   JointVectord sqp_scale_{JointVectord::Ones()};  ///< the s that sqp_'s Hessian was built in
-  ConstraintSummary<double> summary_{};
+  ConstraintSummary<double> summary_{};           ///< of the last run scored in this solve …
+  JointVectord summary_q_{JointVectord::Zero()};  ///< … at this posture
+  bool summary_current_{false};
 };
 
 }  // namespace detail

@@ -35,6 +35,9 @@ struct SqpSettings {
   /// Newton steps: B is the problem's Hessian of the Lagrangian at each new point (with the
   /// last QP's multipliers) instead of the BFGS update, when the problem provides it.
   bool newton{false};
+  /// With newton: also stop when the next step is predicted below xtol_rel from the rate of
+  /// two full Newton steps in a row (Sqp::solve), without the QP that would confirm it.
+  bool predicted_stop{true};
 };
 
 enum class SqpResult {
@@ -108,10 +111,14 @@ class Sqp {
     // W from B afresh once per run, unless B was just reset to I (B not positive definite:
     // the QP would have no solution); the updates below keep it, so rounding cannot drift
     // further than one run's updates.
-    if (!factor_current_ && !Qp::inverse_cholesky_transpose(B_, W_)) return SqpResult::QpInfeasible;
-    factor_current_ = false;
+    if (!factor_current_) {
+      if (!Qp::inverse_cholesky_transpose(B_, W_)) return SqpResult::QpInfeasible;
+      factor_current_ = true;
+    }
     const int me = p.num_equalities(), mi = p.num_inequalities();
     double mu = 1.0;
+    bool newton_model = false;   // B is the Newton Hessian at y
+    double previous_step = 0.0;  // the last full Newton step (0: none)
     int unrelaxable = 0, checkpoint = 0;
     double violation_checkpoint = std::numeric_limits<double>::infinity();
     for (;;) {
@@ -186,23 +193,82 @@ class Sqp {
         alpha *= 0.5;
         if (alpha < 1e-10) return SqpResult::LineSearchFailed;
       }
-      // Newton: the Lagrangian's Hessian at the new point with this QP's multipliers, when it
-      // is positive definite (the QP needs that); else, and without newton, the BFGS update.
-      bool exact = false;
-      if constexpr (HasHessian<Problem>::value) {
-        if (settings.newton) {
-          p.lagrangian_hessian(u_, hessian_);
-          exact = Qp::inverse_cholesky_transpose(hessian_, W_);  // W_ untouched on failure
-          if (exact) B_ = hessian_;
+      // Newton's quadratic rate: after two full Newton steps in a row, the second at most 1 %
+      // of the first, the next is about step · (step / previous)². At a feasible point, ten
+      // times that within xtol_rel is convergence; the QP that would confirm it (and whose
+      // step the other rule would not take either) is skipped (docs/optimisation.md §2).
+      const bool full_newton = newton_model && alpha == 1.0 && tau_ == 0.0;
+      if (full_newton && settings.predicted_stop && previous_step > 0.0 &&
+          step <= 1e-2 * previous_step) {
+        const double rate = step / previous_step;
+        if (10.0 * step * rate * rate <=
+                settings.xtol_rel * std::max(1.0, y_new.cwiseAbs().maxCoeff()) &&
+            violation(p) <= settings.constraint_tolerance) {
+          y = y_new;
+          return SqpResult::Converged;
         }
       }
+      previous_step = full_newton ? step : 0.0;
+      // Newton: the Lagrangian's Hessian at the new point with this QP's multipliers, made
+      // positive definite on the active constraints if need be (the QP needs that); else,
+      // and without newton, the BFGS update. W_ from a factorisation is exact, from BFGS it
+      // drifts (refactorised at the next run's start).
+      bool exact = false;
+      if constexpr (HasHessian<Problem>::value) {
+        if (settings.newton) exact = newton_update(p, me, mi);
+      }
       if (!exact) bfgs_update(p, g, y_new - y, me, mi);
+      factor_current_ = newton_model = exact;
       y = y_new;
       if (evaluations >= settings.max_evaluations) return SqpResult::MaxEvaluations;
     }
   }
 
  private:
+  /// B = the problem's Hessian H of the Lagrangian at the evaluated point, with W_ its
+  /// factor; false (B_, W_ untouched) when no positive definite form is found.
+  /// At these optima H is often indefinite while its reduced Hessian, on the tangent space of
+  /// the active constraints, is positive definite (the second-order condition asks no more).
+  /// Then H + ρ Σ âᵢâᵢᵀ over the unit normals âᵢ of the last QP's active rows and bounds is
+  /// positive definite for a large enough ρ (Debreu's lemma), and the QP that keeps those
+  /// constraints active has the same step: where A d = b, ρ‖A d‖² is a constant. The
+  /// multipliers shift by ρ times the residuals, which vanish at the solution: the steps
+  /// keep Newton's quadratic rate (a shift ρI would not; docs/optimisation.md §2).
+  template <typename Problem>
+  bool newton_update(const Problem& p, int me, int mi) noexcept {
+    p.lagrangian_hessian(u_, hessian_);
+    if (Qp::inverse_cholesky_transpose(hessian_, W_)) {  // W_ untouched on failure
+      B_ = hessian_;
+      return true;
+    }
+    if (tau_ > 0.0) return false;     // an elastic step's multipliers say nothing
+    Matrix normals = Matrix::Zero();  // Σ âᵢâᵢᵀ
+    bool active = false;
+    const int rows = me + mi;
+    for (int i = 0; i < rows; ++i) {
+      if (i >= me && u_(i) == 0.0) continue;
+      const Vector a = i < me ? p.equality_gradient(i) : p.inequality_gradient(i - me);
+      const double norm2 = a.squaredNorm();
+      if (!(norm2 > 0.0)) continue;
+      normals.noalias() += a * (a.transpose() * (1.0 / norm2));
+      active = true;
+    }
+    for (int j = 0; j < N; ++j) {  // the bounds' normals are unit vectors
+      if (u_(rows + j) == 0.0 && u_(rows + N + j) == 0.0) continue;
+      normals(j, j) += 1.0;
+      active = true;
+    }
+    if (!active) return false;  // nothing active: H itself would have to be positive definite
+    for (const double rho : {1.0, 1e2, 1e4}) {
+      const Matrix shifted = hessian_ + rho * normals;
+      if (Qp::inverse_cholesky_transpose(shifted, W_)) {
+        B_ = shifted;
+        return true;
+      }
+    }
+    return false;
+  }
+
   /// Damped BFGS on the change of the Lagrangian's gradient (the same multipliers) over the
   /// step s, from g, the objective's gradient at its start (the QP's rows hold the
   /// constraints' there), to the evaluated point; W_ with it.
@@ -263,7 +329,8 @@ class Sqp {
       return false;
     d = x.template head<N>();
     tau_ = x(N);
-    u_.head(rows) = elastic_u_.head(rows);  // the bounds' multipliers are not used
+    u_.head(rows) = elastic_u_.head(rows);
+    u_.segment(rows, 2 * N).setZero();  // the bounds' are not used (nor those of a failed QP)
     return true;
   }
 

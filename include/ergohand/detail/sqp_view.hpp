@@ -10,6 +10,7 @@
 #include <ergohand/types.hpp>
 
 #include <cmath>
+#include <utility>
 
 namespace ergohand::detail {
 
@@ -17,8 +18,11 @@ namespace ergohand::detail {
 /// Each evaluate() counts one evaluation and fails once the time budget has run out.
 struct SqpView {
   SolveContext& c;
+  /// The clock was just read: the run's first evaluation follows the budget check of its
+  /// start (OptimizerEngine::out_of_budget); each clock read costs about 1 % of a warm solve.
+  bool time_checked{true};
   bool evaluate(const JointVectord& y) noexcept {
-    if (c.time_left() <= 0.0) return false;
+    if (!std::exchange(time_checked, false) && c.time_left() <= 0.0) return false;
     c.eval.evaluate(c.unscaled(y.data()));
     ++c.evaluations;
     return std::isfinite(c.eval.objective_value()) && std::isfinite(c.eval.equality()) &&
