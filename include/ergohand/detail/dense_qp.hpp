@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -60,7 +61,9 @@ class DenseQp {
   Result solve_factored(const Matrix& inverse_factor, const Vector& g, const Rows& A,
                         const Values& b, int num_equalities, const Vector& lower,
                         const Vector& upper, Vector& x, Values& multipliers) noexcept {
-    J_ = inverse_factor;
+    // A plain copy: as an Eigen assignment inlined into a large caller (the SQP's loop), GCC
+    // 12 emitted it as an out-of-line unrolled kernel three times the size.
+    std::copy_n(inverse_factor.data(), N * N, J_.data());
     return run(nullptr, g, A, b, num_equalities, &lower, &upper, x, multipliers);
   }
 

@@ -241,7 +241,14 @@ class Sqp {
       B_ = hessian_;
       return true;
     }
-    if (tau_ > 0.0) return false;     // an elastic step's multipliers say nothing
+    // An elastic step's multipliers say nothing about the active set.
+    return tau_ == 0.0 && convexified_update(p, me, mi);
+  }
+
+  /// B = H + ρ Σ âᵢâᵢᵀ (newton_update) for the first ρ of 1, 100, 10⁴ that is positive
+  /// definite; false when none is, or nothing is active.
+  template <typename Problem>
+  bool convexified_update(const Problem& p, int me, int mi) noexcept {
     Matrix normals = Matrix::Zero();  // Σ âᵢâᵢᵀ
     bool active = false;
     const int rows = me + mi;
