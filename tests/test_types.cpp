@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Tests of types.hpp: joint names, unit helpers, all_finite, Error and Validation.
+// Tests of types.hpp: joint names, unit helpers, all_finite, scaled_norm, Error and Validation.
 #include <ergohand/detail/assert.hpp>
 #include <ergohand/types.hpp>
 #include "helpers/approx.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -115,6 +116,23 @@ TEMPLATE_TEST_CASE("all_finite detects NaN and infinities anywhere", "[types]", 
   CHECK(all_finite(b.template topLeftCorner<2, 2>()));
   CHECK_FALSE(all_finite(b.col(2)));
   CHECK_FALSE(all_finite(b.array() * S(2)));
+}
+
+TEMPLATE_TEST_CASE("scaled_norm is the norm, without overflow or underflow", "[types]", float,
+                   double) {
+  using S = TestType;
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int k = 0; k < 200; ++k) {
+    const Vector3<S> v(S(u(rng)), S(u(rng)), S(u(rng)));
+    CHECK(scaled_norm(v) == Approx(v.norm()).epsilon(4 * std::numeric_limits<S>::epsilon()));
+  }
+  CHECK(scaled_norm(Vector3<S>(Vector3<S>::Zero())) == S(0));
+  const S huge = std::numeric_limits<S>::max() / S(4), tiny = std::numeric_limits<S>::denorm_min();
+  CHECK(Vector3<S>(huge, huge, S(0)).norm() == std::numeric_limits<S>::infinity());  // overflows
+  CHECK(scaled_norm(Vector3<S>(huge, huge, S(0))) == Approx(huge * std::sqrt(S(2))));
+  CHECK(Vector3<S>(tiny, S(0), S(0)).norm() == S(0));  // underflows
+  CHECK(scaled_norm(Vector3<S>(S(0), -tiny, S(0))) == tiny);
 }
 
 TEST_CASE("Error keeps field and reason and formats what() as 'field: reason'", "[types][error]") {

@@ -6,8 +6,6 @@
 
 #include <ergohand/types.hpp>
 
-#include <algorithm>
-#include <cmath>
 #include <sstream>
 
 namespace ergohand {
@@ -75,12 +73,7 @@ template <typename Scalar>
   using L = AnthropometryLimits;
   const auto vec = [](const char* name, const Vector3<Scalar>& v) -> Validation {
     if (!all_finite(v)) return {name, "must be finite"};
-    // Scaled by the largest component: no overflow for the 1e200 m arm (and cheaper than
-    // stableNorm, which solve() pays on every call).
-    using std::abs;
-    using std::max;
-    const Scalar big = max(max(abs(v.x()), abs(v.y())), abs(v.z()));
-    const Scalar n = big > Scalar(0) ? big * (v / big).norm() : Scalar(0);
+    const Scalar n = scaled_norm(v);  // no overflow for the 1e200 m arm
     if (!(n > Scalar(0))) return {name, "length must be positive"};
     if (n > Scalar(L::kMaxSegmentLength)) {
       std::ostringstream os;

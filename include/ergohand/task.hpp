@@ -180,9 +180,9 @@ template <typename Scalar>
   if (t.d_elbow > Scalar(L::kMaxDistance))
     return {"task.d_elbow", out_of_range("", t.d_elbow, "[0, 2]")};
   if (!all_finite(t.object_in_hand)) return {"task.object_in_hand", "must be finite"};
-  if (t.object_in_hand.stableNorm() > Scalar(L::kMaxObjectInHand))
+  if (scaled_norm(t.object_in_hand) > Scalar(L::kMaxObjectInHand))
     return {"task.object_in_hand",
-            out_of_range("length ", t.object_in_hand.stableNorm(), "[0, 1]")};
+            out_of_range("length ", scaled_norm(t.object_in_hand), "[0, 1]")};
   if (!all_finite(t.object_orientation_in_hand.coeffs()))
     return {"task.object_in_hand.orientation", "must be finite"};
   if (!(abs(t.object_orientation_in_hand.norm() - Scalar(1)) <= Scalar(L::kQuaternionTolerance))) {

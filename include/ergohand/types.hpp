@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -163,6 +164,16 @@ template <typename Derived>
       if (!isfinite(m(i, j))) return false;
     }
   return true;
+}
+
+/// ‖v‖ of a finite 3-vector without overflow or underflow (a 1e200 m segment has a length),
+/// scaled by its largest component: a few operations where stableNorm takes a blocked loop.
+template <typename Scalar>
+[[nodiscard]] Scalar scaled_norm(const Vector3<Scalar>& v) noexcept {
+  using std::abs;
+  using std::max;
+  const Scalar big = max(max(abs(v.x()), abs(v.y())), abs(v.z()));
+  return big > Scalar(0) ? big * (v / big).norm() : Scalar(0);
 }
 
 }  // namespace ergohand

@@ -44,7 +44,8 @@ class OptimizerEngine {
     try {
       if (Validation v = check_input(problem, warm); !v) {
         sol.validation = std::move(v);
-        return finish_invalid(sol, t0);
+        finish_invalid(sol, t0);
+        return sol;
       }
     } catch (...) {  // std::bad_alloc while building a message
       sol.status = Status::SolverFailure;
@@ -66,10 +67,12 @@ class OptimizerEngine {
     if (nlopt_state_ == NloptState::Rejected) {
       sol.status = Status::SolverFailure;
       sol.validation = {"options", "NLopt rejected the problem set-up"};
-      return finish(sol, LocalRun{}, problem, t0);
+      finish(sol, LocalRun{}, problem, t0);
+      return sol;
     }
     sol.status = classify(s.best);
-    return finish(sol, s.best, problem, t0);
+    finish(sol, s.best, problem, t0);
+    return sol;  // every return names sol: no copy of the Solution (NRVO)
   }
 
  private:
@@ -258,11 +261,12 @@ class OptimizerEngine {
   }
 
   /// The SQP from q0 (a cold solve: with B = I and BFGS; a warm one: with Newton steps from
-  /// the kept B), ranked; the Hessian of the best is kept.
+  /// the kept B), ranked; a cold solve keeps the Hessian of its best run (a warm solve's one
+  /// run leaves its own in the SQP).
   LocalRun sqp_from(Search& s, const JointVectord& q0, SolvePath path) noexcept {
     if (!s.warm) sqp_.reset_hessian();
     LocalRun a = run_sqp(q0, path, s.warm != nullptr);
-    if (better(a, s.best)) s.best_hessian = sqp_.hessian();
+    if (!s.warm && better(a, s.best)) s.best_hessian = sqp_.hessian();
     consider(s, a);
     return a;
   }
@@ -309,8 +313,8 @@ class OptimizerEngine {
     if (!std::isfinite(a.objective)) a.violation = std::numeric_limits<double>::infinity();
   }
 
-  Solution& finish(Solution& sol, const LocalRun& best, const HandoverProblemd& p,
-                   Clock::time_point t0) noexcept {
+  void finish(Solution& sol, const LocalRun& best, const HandoverProblemd& p,
+              Clock::time_point t0) noexcept {
     SolveContext& c = ctx_;
     sol.path = best.path;
     sol.q = best.q;
@@ -330,13 +334,11 @@ class OptimizerEngine {
     sol.evaluations = c.evaluations;
     sol.attempts = c.attempts;
     sol.solve_time_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    return sol;
   }
 
-  static Solution& finish_invalid(Solution& sol, Clock::time_point t0) noexcept {
+  static void finish_invalid(Solution& sol, Clock::time_point t0) noexcept {
     sol.status = Status::InvalidInput;
     sol.solve_time_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    return sol;
   }
 
   /// Whether NLopt holds this solve's problem set-up.
