@@ -12,7 +12,9 @@
 /// and updates the Hessian approximation B by damped BFGS (Powell 1978), and with it an
 /// inverse factor W (W Wᵀ = B⁻¹) that the QP starts from, so that no iteration factorises B.
 /// With SqpSettings::newton and a problem that provides the Lagrangian's Hessian, B is that
-/// Hessian instead whenever it is positive definite (BFGS otherwise).
+/// Hessian instead, made positive definite on the active constraints where it is not (BFGS
+/// when that fails too), and a run whose quadratic rate predicts the next step within the
+/// tolerance stops without the QP that would confirm it (SqpSettings::predicted_stop).
 /// Iterates stay inside the bounds. A start from which the constraints cannot be reached is given
 /// up early (QpInfeasible, Stalled) rather than after the whole budget: the caller has other
 /// starts. No allocation. Real-time: yes (bounded by the evaluation budget).
@@ -108,9 +110,9 @@ class Sqp {
       return p.evaluate(at);
     };
     if (!evaluate(y)) return SqpResult::NumericFailure;
-    // W from B afresh once per run, unless B was just reset to I (B not positive definite:
-    // the QP would have no solution); the updates below keep it, so rounding cannot drift
-    // further than one run's updates.
+    // W from B afresh once per run (B not positive definite: the QP would have no solution),
+    // unless W is exact: B was just reset to I, or the last update was a Newton one. The
+    // BFGS updates below keep W, so rounding cannot drift further than one run's updates.
     if (!factor_current_) {
       if (!Qp::inverse_cholesky_transpose(B_, W_)) return SqpResult::QpInfeasible;
       factor_current_ = true;
