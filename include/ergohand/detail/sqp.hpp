@@ -15,12 +15,15 @@
 /// Hessian instead, made positive definite on the active constraints where it is not (BFGS
 /// when that fails too), and a run whose quadratic rate predicts the next step within the
 /// tolerance stops without the QP that would confirm it (SqpSettings::predicted_stop).
-/// Iterates stay inside the bounds. A start from which the constraints cannot be reached is given
-/// up early (QpInfeasible, Stalled) rather than after the whole budget: the caller has other
-/// starts. No allocation. Real-time: yes (bounded by the evaluation budget).
+/// When the linearised constraints have no solution, the step comes from an elastic QP
+/// (detail/elastic_step.hpp). Iterates stay inside the bounds. A start from which the
+/// constraints cannot be reached is given up early (QpInfeasible, Stalled) rather than after the
+/// whole budget: the caller has other starts. No allocation. Real-time: yes (bounded by the
+/// evaluation budget).
 #pragma once
 
 #include <ergohand/detail/dense_qp.hpp>
+#include <ergohand/detail/elastic_step.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -145,7 +148,7 @@ class Sqp {
       Vector d;
       tau_ = 0.0;
       if (qp_.solve_factored(W_, g, A_, b_, me, d_lower_, d_upper_, d, u_) != Qp::Result::Optimal &&
-          !solve_elastic(g, me, mi, d))
+          !elastic_.solve(B_, g, A_, b_, me, d_lower_, d_upper_, d, tau_, u_))
         return SqpResult::QpInfeasible;
       // Early exits from starts that lead nowhere (a feasible start is never given up).
       const bool infeasible = violation0 > settings.constraint_tolerance;
@@ -308,41 +311,6 @@ class Sqp {
     W_ -= s * w.transpose();
   }
 
-  /// Far from the feasible set the linearised constraints may contradict each other or the
-  /// bounds. Then (as Kraft's SLSQP does) the nonlinear rows are relaxed towards the current
-  /// point by one extra variable τ ∈ [0, 1], A_i d ≥ b_i − τ b_i⁺ (equalities A_i d =
-  /// (1 − τ) b_i), with a heavy penalty ½ρτ²:
-  /// d = 0, τ = 1 is always feasible, so this QP always has a solution, and its d reduces
-  /// the violation as far as the model allows.
-  bool solve_elastic(const Vector& g, int me, int mi, Vector& d) noexcept {
-    constexpr double kRho = 1e6;
-    const int rows = me + mi;
-    ElasticMatrix G = ElasticMatrix::Zero();
-    G.template topLeftCorner<N, N>() = B_;
-    G(N, N) = kRho * (1.0 + B_.diagonal().maxCoeff());
-    ElasticVector ge = ElasticVector::Zero();
-    ge.template head<N>() = g;
-    elastic_A_.resize(rows, N + 1);
-    elastic_b_.resize(rows);
-    elastic_A_.template leftCols<N>() = A_;
-    elastic_b_ = b_;
-    for (int i = 0; i < rows; ++i)  // satisfied inequalities are not tightened
-      elastic_A_(i, N) = i < me ? b_(i) : std::max(b_(i), 0.0);
-    // The bounds of d, and 0 ≤ τ ≤ 1.
-    ElasticVector lower, upper;
-    lower << d_lower_, 0.0;
-    upper << d_upper_, 1.0;
-    ElasticVector x;
-    if (elastic_qp_.solve(G, ge, elastic_A_, elastic_b_, me, lower, upper, x, elastic_u_) !=
-        ElasticQp::Result::Optimal)
-      return false;
-    d = x.template head<N>();
-    tau_ = x(N);
-    u_.head(rows) = elastic_u_.head(rows);
-    u_.segment(rows, 2 * N).setZero();  // the bounds' are not used (nor those of a failed QP)
-    return true;
-  }
-
   /// ‖h‖₁ + ‖c⁺‖₁ at the evaluated point.
   template <typename Problem>
   static double violation(const Problem& p) noexcept {
@@ -386,19 +354,13 @@ class Sqp {
   static constexpr int kStallWindow = 16;
   static constexpr double kStallRatio = 0.8;
 
-  using ElasticQp = DenseQp<N + 1, kMaxRows + 2>;
-  using ElasticMatrix = typename ElasticQp::Matrix;
-  using ElasticVector = typename ElasticQp::Vector;
-
   Matrix B_{Matrix::Identity()};
   Matrix W_{Matrix::Identity()};  ///< W Wᵀ = B⁻¹, the QP's start (set from B by each run)
   Matrix hessian_{Matrix::Identity()};  ///< the problem's Hessian of the Lagrangian (newton)
   bool factor_current_{true};           ///< W_ is B_'s factor without drift (after reset_hessian())
   double tau_{0.0};                     ///< relaxation of the last step (0: the plain QP)
   Qp qp_{warm_qp()};
-  ElasticQp elastic_qp_{};
-  typename ElasticQp::Rows elastic_A_{};
-  typename ElasticQp::Values elastic_b_{}, elastic_u_{};
+  ElasticStep<N, kMaxRows> elastic_{};  ///< the step when the QP has no solution
   typename Qp::Rows A_{};
   typename Qp::Values b_{}, u_{};
   Vector d_lower_{Vector::Zero()}, d_upper_{Vector::Zero()};  ///< bounds of the QP's step
