@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // detail/sqp.hpp on problems with known solutions: linear and nonlinear constraints, bounds,
-// an inconsistent linearisation (the elastic step), the Hessian kept between solves, and the
-// early exits from starts that cannot reach the constraints.
+// an inconsistent linearisation (the elastic step), the Hessian kept between solves, Newton
+// steps (an indefinite Hessian convexified, the predicted stop), and the early exits from
+// starts that cannot reach the constraints.
 #include <ergohand/detail/sqp.hpp>
 
 #include <catch2/catch.hpp>
