@@ -237,8 +237,8 @@ class Sqp {
   /// Then H + ρ Σ âᵢâᵢᵀ over the unit normals âᵢ of the last QP's active rows and bounds is
   /// positive definite for a large enough ρ (Debreu's lemma), and the QP that keeps those
   /// constraints active has the same step: where A d = b, ρ‖A d‖² is a constant. The
-  /// multipliers shift by ρ times the residuals, which vanish at the solution: the steps
-  /// keep Newton's quadratic rate (a shift ρI would not; docs/optimisation.md §2).
+  /// multipliers shift by ρ times the normalised residuals, which vanish at the solution: the
+  /// steps keep Newton's quadratic rate (a shift ρI would not; docs/optimisation.md §2).
   template <typename Problem>
   bool newton_update(const Problem& p, int me, int mi) noexcept {
     p.lagrangian_hessian(u_, hessian_);
@@ -357,8 +357,8 @@ class Sqp {
   Matrix B_{Matrix::Identity()};
   Matrix W_{Matrix::Identity()};  ///< W Wᵀ = B⁻¹, the QP's start (set from B by each run)
   Matrix hessian_{Matrix::Identity()};  ///< the problem's Hessian of the Lagrangian (newton)
-  bool factor_current_{true};           ///< W_ is B_'s factor without drift (after reset_hessian())
-  double tau_{0.0};                     ///< relaxation of the last step (0: the plain QP)
+  bool factor_current_{true};  ///< W_ is B_'s exact factor (after a reset or a Newton update)
+  double tau_{0.0};            ///< relaxation of the last step (0: the plain QP)
   Qp qp_{warm_qp()};
   ElasticStep<N, kMaxRows> elastic_{};  ///< the step when the QP has no solution
   typename Qp::Rows A_{};
