@@ -2,6 +2,7 @@
 // Tests of optimizer.hpp: solutions of random feasible problems are feasible, keep blocked
 // joints within ±ζ and are as good as a multi-start reference; infeasible and invalid
 // problems are reported as such; budgets are honoured; warm starts work.
+#include <ergohand/detail/local_run.hpp>
 #include <ergohand/optimizer.hpp>
 #include "../examples/quickstart/paper_scenario.hpp"
 #include "helpers/random_problems.hpp"
@@ -9,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <memory>
 #include <random>
@@ -509,8 +511,53 @@ TEST_CASE("evaluation and time budgets are honoured", "[optimizer][budget]") {
     HandoverOptimizer opt(o);
     const Solution s = opt.solve(p);
     CHECK(s.status == Status::MaxTime);
+    CHECK(s.evaluations == 1);  // the first evaluation runs; the clock is read before the second
     CHECK(s.solve_time_us < 5e3);
     CHECK(all_finite(s.q));  // the best posture so far is still returned
+  }
+}
+
+TEST_CASE("the time budget reads the clock on a schedule that closes in on the deadline",
+          "[optimizer][budget]") {
+  using Clock = detail::SolveContext::Clock;
+  using std::chrono::seconds;
+  detail::SolveContext c;
+  SECTION("half the budget spent: the next read where half of what is left would be") {
+    c.start_budget(Clock::now() - seconds(10), 20.0);
+    c.evaluations = 0;
+    CHECK_FALSE(c.out_of_time());  // no read before the first evaluation
+    CHECK(c.next_clock_read() == 1);
+    c.evaluations = 100;
+    CHECK_FALSE(c.out_of_time());
+    // 100 evaluations in 10 s, 10 s left: 50 more spend half of it.
+    CHECK(c.next_clock_read() >= 149);
+    CHECK(c.next_clock_read() <= 150);
+    c.evaluations = 149;  // before the scheduled count: no read, the schedule stays
+    CHECK_FALSE(c.out_of_time());
+    CHECK(c.next_clock_read() >= 149);
+  }
+  SECTION("near the deadline: a read before every evaluation") {
+    c.start_budget(Clock::now() - std::chrono::milliseconds(19900), 20.0);
+    c.evaluations = 100;
+    CHECK_FALSE(c.out_of_time());
+    CHECK(c.next_clock_read() == 101);
+  }
+  SECTION("a spent budget stays spent") {
+    c.start_budget(Clock::now() - seconds(2), 1.0);
+    c.evaluations = 0;
+    CHECK_FALSE(c.out_of_time());  // the first evaluation always runs
+    c.evaluations = 1;
+    CHECK(c.out_of_time());
+    c.evaluations = 0;
+    CHECK(c.out_of_time());
+    c.start_budget(Clock::now(), 1.0);  // a new solve starts afresh
+    CHECK_FALSE(c.out_of_time());
+  }
+  SECTION("a budget beyond int's count of evaluations is not read again") {
+    c.start_budget(Clock::now() - std::chrono::microseconds(1), SolverOptions::kMaxTimeS);
+    c.evaluations = 1;
+    CHECK_FALSE(c.out_of_time());
+    CHECK(c.next_clock_read() == std::numeric_limits<int>::max());
   }
 }
 

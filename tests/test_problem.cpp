@@ -122,7 +122,7 @@ TEST_CASE("the SQP's Hessian in the scaled variable matches central differences,
   p.task.d_elbow = 0.2;
   detail::SolveContext c;
   c.eval.reset(p);
-  c.deadline = detail::SolveContext::Clock::now() + std::chrono::hours(1);
+  c.start_budget(detail::SolveContext::Clock::now(), 3600.0);
   for (int i = 0; i < kNumJoints; ++i) c.scale(i) = scale(rng);
   detail::SqpView view{c};
   const int me = view.num_equalities(), mi = view.num_inequalities();

@@ -113,8 +113,7 @@ class OptimizerEngine {
     sqp_scale_ = c.scale;
     c.evaluations = 0;
     c.attempts = 0;
-    c.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                          std::chrono::duration<double>(options_.max_time_s));
+    c.start_budget(t0, options_.max_time_s);
     nlopt_state_ = NloptState::Unconfigured;
     summary_current_ = false;
   }
@@ -215,8 +214,8 @@ class OptimizerEngine {
   [[nodiscard]] bool is_feasible(const LocalRun& a) const noexcept {
     return a.violation <= options_.feasibility_tolerance;
   }
-  [[nodiscard]] bool budget_exhausted() const noexcept {
-    return ctx_.time_left() <= 0.0 || ctx_.evaluations >= options_.max_evaluations;
+  [[nodiscard]] bool budget_exhausted() noexcept {
+    return ctx_.out_of_time() || ctx_.evaluations >= options_.max_evaluations;
   }
 
   /// Start i of the search (detail/starts.hpp).
@@ -228,9 +227,9 @@ class OptimizerEngine {
 
   /// A run from `start` (clamped) with no budget left ends there, with the reason.
   [[nodiscard]] bool out_of_budget(LocalRun& a, int evaluations_left) noexcept {
-    const double left = ctx_.time_left();
-    if (left > 0.0 && evaluations_left > 0) return false;
-    a.outcome = left <= 0.0 ? LocalOutcome::MaxTime : LocalOutcome::MaxEvaluations;
+    const bool late = ctx_.out_of_time();
+    if (!late && evaluations_left > 0) return false;
+    a.outcome = late ? LocalOutcome::MaxTime : LocalOutcome::MaxEvaluations;
     score(a);
     return true;
   }

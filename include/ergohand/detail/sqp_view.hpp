@@ -10,19 +10,16 @@
 #include <ergohand/types.hpp>
 
 #include <cmath>
-#include <utility>
 
 namespace ergohand::detail {
 
 /// The evaluator of a SolveContext in the scaled variable y, as detail::Sqp expects it.
-/// Each evaluate() counts one evaluation and fails once the time budget has run out.
+/// Each evaluate() counts one evaluation and fails once the time budget has run out
+/// (SolveContext::out_of_time).
 struct SqpView {
   SolveContext& c;
-  /// The clock was just read: the run's first evaluation follows the budget check of its
-  /// start (OptimizerEngine::out_of_budget); each clock read costs about 1 % of a warm solve.
-  bool time_checked{true};
   bool evaluate(const JointVectord& y) noexcept {
-    if (!std::exchange(time_checked, false) && c.time_left() <= 0.0) return false;
+    if (c.out_of_time()) return false;
     c.eval.evaluate(c.unscaled(y.data()));
     ++c.evaluations;
     return std::isfinite(c.eval.objective_value()) && std::isfinite(c.eval.equality()) &&
