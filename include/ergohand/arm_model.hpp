@@ -330,6 +330,25 @@ void point_jacobian(const ArmFrames<Scalar>& frames, Segment s,
   }
 }
 
+namespace detail {
+/// H += point_hessian(frames, s, J, w) without a temporary: the Lagrangian's Hessian
+/// (ProblemEvaluator::lagrangian_hessian) sums two of them.
+template <typename Scalar>
+void add_point_hessian(const ArmFrames<Scalar>& frames, Segment s, const PointJacobian<Scalar>& J,
+                       const Vector3<Scalar>& w, JointMatrix<Scalar>& H) noexcept {
+  const int n = joints_moving(s);
+  for (int a = 0; a < n; ++a) {
+    const Vector3<Scalar> v = w.cross(frames.axis[static_cast<std::size_t>(a)]);
+    H(a, a) += J.col(a).dot(v);
+    for (int b = a + 1; b < n; ++b) {
+      const Scalar h = J.col(b).dot(v);
+      H(a, b) += h;
+      H(b, a) += h;
+    }
+  }
+}
+}  // namespace detail
+
 /// Second derivative of wᵀ p(q) for the point p = `B_p` fixed to segment `s`, from its
 /// Jacobian `J` (point_jacobian at the same frames and point). For revolute joints
 /// ∂²p/∂q_i∂q_j = ω_a × J_b with a = min(i, j), b = max(i, j), so
@@ -339,16 +358,8 @@ template <typename Scalar>
 void point_hessian(const ArmFrames<Scalar>& frames, Segment s, const PointJacobian<Scalar>& J,
                    const detail::NonDeduced_t<Vector3<Scalar>>& w,
                    JointMatrix<Scalar>& H) noexcept {
-  const int n = joints_moving(s);
   H.setZero();
-  for (int a = 0; a < n; ++a) {
-    const Vector3<Scalar> v = w.cross(frames.axis[static_cast<std::size_t>(a)]);
-    for (int b = a; b < n; ++b) {
-      const Scalar h = J.col(b).dot(v);
-      H(a, b) = h;
-      H(b, a) = h;
-    }
-  }
+  detail::add_point_hessian(frames, s, J, w, H);
 }
 
 /// Geometric Jacobian of a segment frame: rows 0–2 the velocity of the point `B_p` fixed to

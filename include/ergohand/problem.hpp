@@ -201,13 +201,15 @@ class ProblemEvaluator {
 
   /// The Hessian ∇²(f + λ_h h + Σ_i λ_i c_i) [q] at the evaluated posture, for the equality
   /// multiplier `lambda_equality` (ignored without an equality) and the first
-  /// num_inequalities() entries of `lambda`: f's diagonal, the second derivatives of the
-  /// object and elbow points weighted by the multipliers (point_hessian), and the
-  /// Gauss–Newton part of the distance rows. Real-time: yes.
-  void lagrangian_hessian(Scalar lambda_equality,
-                          const Eigen::Matrix<Scalar, kMaxInequalities, 1>& lambda,
+  /// num_inequalities() entries of `lambda` (a vector of at least that size): f's diagonal,
+  /// the second derivatives of the object and elbow points weighted by the multipliers
+  /// (point_hessian), and the Gauss–Newton part of the distance rows. Real-time: yes.
+  template <typename Multipliers>
+  void lagrangian_hessian(Scalar lambda_equality, const Eigen::MatrixBase<Multipliers>& lambda,
                           JointMatrix<Scalar>& H) const noexcept {
     const HandoverProblem<Scalar>& p = problem();
+    ERGOHAND_ASSERT(lambda.size() >= num_inequalities(),
+                    "ProblemEvaluator::lagrangian_hessian: one multiplier per inequality");
     H = objective_hessian_diagonal(p.impairment, p.terms).asDiagonal();
     // Each constraint is a function of one point x: Σ λ ∇²c = Jᵀ(Σ λ ∂²c/∂x²)J + Σ_k w_k ∇²x_k
     // with the weights w = Σ λ ∂c/∂x.
@@ -226,15 +228,10 @@ class ProblemEvaluator {
     };
     distance(lambda(nf), object_, J_object_, p.task.d_safe, w_object);
     distance(lambda(nf + 1), elbow_, J_elbow_, p.task.d_elbow, w_elbow);
-    JointMatrix<Scalar> point;
-    if (!w_object.isZero(Scalar(0))) {
-      point_hessian(frames_, Segment::Hand, J_object_, w_object, point);
-      H += point;
-    }
-    if (!w_elbow.isZero(Scalar(0))) {
-      point_hessian(frames_, Segment::UpperArm, J_elbow_, w_elbow, point);
-      H += point;
-    }
+    if (!w_object.isZero(Scalar(0)))
+      detail::add_point_hessian(frames_, Segment::Hand, J_object_, w_object, H);
+    if (!w_elbow.isZero(Scalar(0)))
+      detail::add_point_hessian(frames_, Segment::UpperArm, J_elbow_, w_elbow, H);
   }
 
   /// Every constraint at q in natural units, with the largest violation.

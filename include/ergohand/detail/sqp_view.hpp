@@ -43,11 +43,8 @@ struct SqpView {
   /// ([equality; inequalities]) at the evaluated point: diag(1/s) ∇²_q diag(1/s).
   template <typename Multipliers>
   void lagrangian_hessian(const Multipliers& u, JointMatrix<double>& H) const noexcept {
-    using Lambda = Eigen::Matrix<double, ProblemEvaluator<double>::kMaxInequalities, 1>;
     const int me = num_equalities(), mi = num_inequalities();
-    Lambda lambda = Lambda::Zero();
-    lambda.head(mi) = u.segment(me, mi);
-    c.eval.lagrangian_hessian(me > 0 ? -u(0) : 0.0, lambda, H);
+    c.eval.lagrangian_hessian(me > 0 ? -u(0) : 0.0, u.segment(me, mi), H);
     const JointVectord inverse_scale = c.scale.cwiseInverse();
     H = inverse_scale.asDiagonal() * H * inverse_scale.asDiagonal();
   }
