@@ -244,6 +244,17 @@ TEST_CASE("validate(Anthropometry) names the field and the reason", "[anthropome
     a.elbow_from_shoulder = {0.0, 0.0, -1e200};
     CHECK(validate(a, Side::Right).reason == "length 1e+200 m exceeds the plausible 1 m");
   }
+  SECTION("lengths at the edges of the quick test (squared norms in (0, 0.99) m^2) agree") {
+    Anthropometryd a = good;
+    a.wrist_from_elbow = {0.0, 0.0, -1e-200};  // its square underflows to 0: still positive
+    CHECK(validate(a, Side::Right).ok());
+    a.wrist_from_elbow = {0.0, 0.0, -0.999};  // above the quick test's bound, below 1 m
+    CHECK(validate(a, Side::Right).ok());
+    a.wrist_from_elbow = {0.0, 0.0, -1.0 - 1e-12};
+    CHECK(validate(a, Side::Right).field == "wrist_from_elbow");
+    a.wrist_from_elbow = {0.0, std::numeric_limits<double>::infinity(), -0.2};
+    CHECK(validate(a, Side::Right).reason == "must be finite");
+  }
   SECTION("hand length above 0.5 m") {
     Anthropometryd a = good;
     a.hand_length = 0.7;

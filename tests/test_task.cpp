@@ -331,6 +331,14 @@ TEMPLATE_TEST_CASE("validate(Task) names the offending field", "[task][error]", 
     v = validate(t);
     CHECK(v.field == "task.object_in_hand");
     CHECK(v.reason == "length 1.5 m is outside the plausible range [0, 1] m");
+    // The edges of the quick test (squared norm below 0.99 m^2) agree with the full one.
+    t = good;
+    t.object_in_hand = Vector3<S>(S(0), S(0), S(-0.999));
+    CHECK(validate(t).ok());
+    t.object_in_hand = Vector3<S>(S(0), S(0), S(-1.000001));
+    CHECK(validate(t).field == "task.object_in_hand");
+    t.object_in_hand = Vector3<S>(S(0), S(1e30), S(0));  // its square overflows a float
+    CHECK(validate(t).reason == "length 1e+30 m is outside the plausible range [0, 1] m");
     t = good;
     t.region.add_halfspace(Vector3<S>(S(0), S(0), S(2)), S(40));  // z ≤ 20 m: face 6
     v = validate(t);

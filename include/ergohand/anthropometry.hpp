@@ -82,9 +82,19 @@ template <typename Scalar>
     }
     return {};
   };
-  if (Validation v = vec("shoulder_from_l5", a.shoulder_from_l5); !v) return v;
-  if (Validation v = vec("elbow_from_shoulder", a.elbow_from_shoulder); !v) return v;
-  if (Validation v = vec("wrist_from_elbow", a.wrist_from_elbow); !v) return v;
+  // The usual case first: a squared norm in (0, 0.99 L²) is a finite, positive length
+  // within the limit (its rounding is far below 1 %), without the overflow-safe norm, whose
+  // divisions were most of a warm re-solve's validation.
+  const auto plainly_plausible = [](const Vector3<Scalar>& v) {
+    const Scalar n2 = v.squaredNorm();
+    return n2 > Scalar(0) && n2 < Scalar(0.99 * L::kMaxSegmentLength * L::kMaxSegmentLength);
+  };
+  if (!(plainly_plausible(a.shoulder_from_l5) && plainly_plausible(a.elbow_from_shoulder) &&
+        plainly_plausible(a.wrist_from_elbow))) {
+    if (Validation v = vec("shoulder_from_l5", a.shoulder_from_l5); !v) return v;
+    if (Validation v = vec("elbow_from_shoulder", a.elbow_from_shoulder); !v) return v;
+    if (Validation v = vec("wrist_from_elbow", a.wrist_from_elbow); !v) return v;
+  }
   const Scalar y = a.shoulder_from_l5.y();
   if ((side == Side::Right && !(y < Scalar(0))) || (side == Side::Left && !(y > Scalar(0)))) {
     std::ostringstream os;

@@ -179,10 +179,15 @@ template <typename Scalar>
     return {"task.d_elbow", "must be finite and non-negative"};
   if (t.d_elbow > Scalar(L::kMaxDistance))
     return {"task.d_elbow", out_of_range("", t.d_elbow, "[0, 2]")};
-  if (!all_finite(t.object_in_hand)) return {"task.object_in_hand", "must be finite"};
-  if (scaled_norm(t.object_in_hand) > Scalar(L::kMaxObjectInHand))
-    return {"task.object_in_hand",
-            out_of_range("length ", scaled_norm(t.object_in_hand), "[0, 1]")};
+  // A squared norm below 0.99 L² is finite and within the limit: the overflow-safe norm only
+  // for the rest (as in validate(Anthropometry)).
+  if (!(t.object_in_hand.squaredNorm() <
+        Scalar(0.99 * L::kMaxObjectInHand * L::kMaxObjectInHand))) {
+    if (!all_finite(t.object_in_hand)) return {"task.object_in_hand", "must be finite"};
+    if (scaled_norm(t.object_in_hand) > Scalar(L::kMaxObjectInHand))
+      return {"task.object_in_hand",
+              out_of_range("length ", scaled_norm(t.object_in_hand), "[0, 1]")};
+  }
   if (!all_finite(t.object_orientation_in_hand.coeffs()))
     return {"task.object_in_hand.orientation", "must be finite"};
   if (!(abs(t.object_orientation_in_hand.norm() - Scalar(1)) <= Scalar(L::kQuaternionTolerance))) {

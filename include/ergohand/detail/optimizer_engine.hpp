@@ -56,10 +56,11 @@ class OptimizerEngine {
     // solve searches from several starts; a warm solve trusts its start and falls back only
     // when it finds nothing feasible (docs/optimisation.md §2, the table of stages).
     Search s{problem, warm, warm ? 1 : std::max(1, options_.cold_starts)};
+    if (!warm) best_hessian_.setIdentity();
     run_starts(s);
     run_mirror_start(s);
     retry_failed_starts(s);
-    if (options_.own_sqp && !warm) sqp_.reset_hessian(s.best_hessian);
+    if (options_.own_sqp && !warm) sqp_.reset_hessian(best_hessian_);
     continue_capped_run(s);
     const bool cold_auglag = !warm && options_.cold_auglag && !budget_exhausted();
     if (cold_auglag) auglag_then_polish(s);
@@ -88,7 +89,6 @@ class OptimizerEngine {
     const JointVectord* warm;
     int num_starts;
     LocalRun best{};
-    JointMatrix best_hessian{JointMatrix::Identity()};  ///< the SQP's Hessian at `best`
     std::uint32_t sqp_failed{0};  ///< bit i: the SQP failed from start i (i < 32)
   };
 
@@ -265,7 +265,7 @@ class OptimizerEngine {
   LocalRun sqp_from(Search& s, const JointVectord& q0, SolvePath path) noexcept {
     if (!s.warm) sqp_.reset_hessian();
     LocalRun a = run_sqp(q0, path, s.warm != nullptr);
-    if (!s.warm && better(a, s.best)) s.best_hessian = sqp_.hessian();
+    if (!s.warm && better(a, s.best)) best_hessian_ = sqp_.hessian();
     consider(s, a);
     return a;
   }
@@ -319,7 +319,10 @@ class OptimizerEngine {
     sol.q = best.q;
     if (summary_current_ && best.q == summary_q_) {  // scored last (a warm solve's one run)
       c.eval.evaluate(best.q);                       // cached: the evaluator is still there
-      sol.constraints = summary_;
+      // The reports in use only (a whole-struct copy is a string instruction).
+      sol.constraints.count = summary_.count;
+      sol.constraints.max_violation = summary_.max_violation;
+      std::copy_n(summary_.reports.begin(), summary_.count, sol.constraints.reports.begin());
     } else {
       c.eval.summarize(best.q, sol.constraints);
     }
@@ -349,6 +352,9 @@ class OptimizerEngine {
   NloptBackend nlopt_{ctx_};
   SqpSolver sqp_{};
   JointVectord sqp_scale_{JointVectord::Ones()};  ///< the s that sqp_'s Hessian was built in
+  /// A cold solve's SQP Hessian at its best run so far (I at its start; not a Search member:
+  /// a warm solve has no use for it, and its set-up is 512 bytes written per solve).
+  JointMatrix best_hessian_{JointMatrix::Identity()};
   ConstraintSummary<double> summary_{};           ///< of the last run scored in this solve …
   JointVectord summary_q_{JointVectord::Zero()};  ///< … at this posture
   bool summary_current_{false};
