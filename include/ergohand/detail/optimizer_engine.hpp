@@ -86,8 +86,8 @@ class OptimizerEngine {
   /// One solve's search: its inputs and the best run so far.
   struct Search {
     const HandoverProblemd& problem;
-    const JointVectord* warm;
-    int num_starts;
+    const JointVectord* warm{nullptr};
+    int num_starts{1};
     LocalRun best{};
     std::uint32_t sqp_failed{0};  ///< bit i: the SQP failed from start i (i < 32)
   };
