@@ -52,12 +52,10 @@ template <typename Scalar>
     return {std::string(field) + "[" + std::to_string(i) + "]",
             "joint " + std::to_string(i + 1) + " (" + joint_name(i) + "): must be finite"};
   };
-  if (!all_finite(p.terms.q_measured) || !all_finite(p.terms.q_nominal)) {
-    for (int i = 0; i < kNumJoints; ++i) {
-      using std::isfinite;
-      if (!isfinite(p.terms.q_measured(i))) return not_finite("q_measured", i);
-      if (!isfinite(p.terms.q_nominal(i))) return not_finite("q_nominal", i);
-    }
+  for (int i = 0; i < kNumJoints; ++i) {
+    using std::isfinite;
+    if (!isfinite(p.terms.q_measured(i))) return not_finite("q_measured", i);
+    if (!isfinite(p.terms.q_nominal(i))) return not_finite("q_nominal", i);
   }
   using std::isfinite;
   using L = ProblemLimits;

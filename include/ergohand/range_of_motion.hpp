@@ -32,10 +32,6 @@ using RangeOfMotiond = RangeOfMotion<double>;
 template <typename Scalar>
 [[nodiscard]] Validation validate(const RangeOfMotion<Scalar>& rom,
                                   const char* field = "range_of_motion") {
-  // The usual case in one vectorised test; the loop finds the joint to name.
-  if (all_finite(rom.lower) && all_finite(rom.upper) &&
-      (rom.lower.array() <= rom.upper.array()).all())
-    return {};
   for (int i = 0; i < kNumJoints; ++i) {
     using std::isfinite;
     if (!isfinite(rom.lower(i)) || !isfinite(rom.upper(i))) {

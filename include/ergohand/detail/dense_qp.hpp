@@ -72,9 +72,8 @@ class DenseQp {
   /// positive definite. Divisions are by the N reciprocals of L's diagonal only (why:
   /// docs/performance.md).
   static bool inverse_cholesky_transpose(const Matrix& G, Matrix& W) noexcept {
-    // Only L's strict lower triangle is used, each entry written before it is read, and only
-    // W's strict lower triangle needs zeros: no setZero, whose string instructions cost about
-    // a tenth of this function.
+    // Only L's strict lower triangle is used, each entry written before it is read: no
+    // setZero, a string instruction that cost about a tenth of this function.
     Matrix L;
     Vector inverse_diagonal;
     for (int j = 0; j < N; ++j) {

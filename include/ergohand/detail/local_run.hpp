@@ -82,9 +82,9 @@ struct SolveContext {
   /// A clock read costs about 1 % of a warm solve, so the clock is read only when the
   /// evaluations reach a scheduled count: the first at 1; after a read at n evaluations with
   /// E of the budget B spent, the next where the average rate so far would spend half of
-  /// what is left, n + max(1, ⌊n (B − E) / (2E)⌋). At a steady rate (E includes the set-up, so
-  /// the estimate errs long) that read still comes before the deadline, and the reads close
-  /// in as it nears: about log₂(B / (E/n)) of them in a solve that spends its whole budget.
+  /// what is left, n + max(1, ⌊n (B − E) / (2E)⌋). At a steady rate (E includes the solve's
+  /// set-up, so the rate is overestimated) that read still comes before the deadline, and the reads
+  /// close in as it nears: about log₂(B / (E/n)) of them in a solve that spends its whole budget.
   /// A run slowed down (preempted, say) after a read can overrun by at most the evaluations
   /// to the next one. Once spent, the budget stays spent (no further reads).
   [[nodiscard]] bool out_of_time() noexcept {
