@@ -515,6 +515,19 @@ TEST_CASE("evaluation and time budgets are honoured", "[optimizer][budget]") {
     CHECK(s.solve_time_us < 5e3);
     CHECK(all_finite(s.q));  // the best posture so far is still returned
   }
+  SECTION("time, with NLopt from the start: its own limit is never unset") {
+    // NLopt reads a time limit ≤ 0 as none: a run must not start once the budget is spent,
+    // whatever the budget check's schedule last read.
+    SolverOptions o;
+    o.own_sqp = false;
+    o.max_time_s = 1e-9;
+    HandoverOptimizer opt(o);
+    const Solution s = opt.solve(p);
+    CHECK(s.status == Status::MaxTime);
+    CHECK(s.evaluations == 0);
+    CHECK(s.attempts == 0);
+    CHECK(all_finite(s.q));
+  }
 }
 
 TEST_CASE("the time budget reads the clock on a schedule that closes in on the deadline",

@@ -248,8 +248,17 @@ class OptimizerEngine {
       score(a);
       return a;
     }
+    // NLopt keeps its own time limit, and reads one ≤ 0 as none: from a fresh read, since the
+    // budget check's schedule (SolveContext::out_of_time) may not have read the clock since
+    // the deadline passed.
+    const double time_left = c.time_left();
+    if (!(time_left > 0.0)) {
+      a.outcome = LocalOutcome::MaxTime;
+      score(a);
+      return a;
+    }
     ++c.attempts;
-    a.outcome = nlopt_.run(method, a.q, evals_left, c.time_left());
+    a.outcome = nlopt_.run(method, a.q, evals_left, time_left);
     score(a);
     return a;
   }
