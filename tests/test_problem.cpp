@@ -215,6 +215,19 @@ TEST_CASE("impaired bounds and the constraint summary", "[problem]") {
     CHECK(upper7.kind == ConstraintKind::UpperBound);
     CHECK(upper7.index == 6);
     CHECK(upper7.margin == Approx(wrist_gap));
+    // assign_used copies the entries that count, the count and the largest violation.
+    ConstraintSummary<double> copy;
+    copy.assign_used(s);
+    CHECK(copy.count == s.count);
+    CHECK(copy.max_violation == s.max_violation);
+    for (int i = 0; i < s.count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      CHECK(copy.reports[k].kind == s.reports[k].kind);
+      CHECK(copy.reports[k].index == s.reports[k].index);
+      CHECK(copy.reports[k].value == s.reports[k].value);
+      CHECK(copy.reports[k].limit == s.reports[k].limit);
+      CHECK(copy.reports[k].margin == s.reports[k].margin);
+    }
     // The distance constraint reports the horizontal distance itself.
     const auto& d = s.reports[static_cast<std::size_t>(s.count - 2)];
     CHECK(d.kind == ConstraintKind::ObjectDistance);

@@ -13,6 +13,8 @@
 #include <ergohand/task.hpp>
 #include <ergohand/types.hpp>
 
+#include <algorithm>
+#include <array>
 #include <sstream>
 
 namespace ergohand {
@@ -122,6 +124,14 @@ struct ConstraintSummary {
   int count{0};
   /// Largest violation over every constraint, bounds included (≥ 0) [m or rad].
   Scalar max_violation{0};
+
+  /// This = other in the entries that count (a whole-struct copy moves all kMaxReports, as a
+  /// string instruction with a high start-up cost).
+  void assign_used(const ConstraintSummary& other) noexcept {
+    std::copy_n(other.reports.begin(), other.count, reports.begin());
+    count = other.count;
+    max_violation = other.max_violation;
+  }
 };
 
 /// Evaluates a HandoverProblem at postures q: objective, constraints in solver form

@@ -225,9 +225,9 @@ class OptimizerEngine {
 
   // --- Local runs --------------------------------------------------------------------------
 
-  /// A run from `start` (clamped) with no budget left ends there, with the reason.
-  [[nodiscard]] bool out_of_budget(LocalRun& a, int evaluations_left) noexcept {
-    const bool late = ctx_.out_of_time();
+  /// A run from `start` (clamped) with no budget left (`late`: no time) ends there, with the
+  /// reason.
+  [[nodiscard]] bool out_of_budget(LocalRun& a, int evaluations_left, bool late) noexcept {
     if (!late && evaluations_left > 0) return false;
     a.outcome = late ? LocalOutcome::MaxTime : LocalOutcome::MaxEvaluations;
     score(a);
@@ -241,22 +241,17 @@ class OptimizerEngine {
     a.q = c.clamp(start);
     const int evals_left =
         std::min(options_.max_evaluations - c.evaluations, options_.max_evaluations_per_attempt);
-    if (out_of_budget(a, evals_left)) return a;
+    if (out_of_budget(a, evals_left, c.out_of_time())) return a;
     if (nlopt_state_ == NloptState::Unconfigured)
       nlopt_state_ = nlopt_.configure(options_) ? NloptState::Configured : NloptState::Rejected;
     if (nlopt_state_ == NloptState::Rejected) {  // the solve reports it (solve())
       score(a);
       return a;
     }
-    // NLopt keeps its own time limit, and reads one ≤ 0 as none: from a fresh read, since the
-    // budget check's schedule (SolveContext::out_of_time) may not have read the clock since
-    // the deadline passed.
+    // NLopt keeps its own time limit and takes one ≤ 0 for none: from a fresh read (the
+    // schedule of SolveContext::out_of_time can lag the deadline).
     const double time_left = c.time_left();
-    if (!(time_left > 0.0)) {
-      a.outcome = LocalOutcome::MaxTime;
-      score(a);
-      return a;
-    }
+    if (out_of_budget(a, evals_left, !(time_left > 0.0))) return a;
     ++c.attempts;
     a.outcome = nlopt_.run(method, a.q, evals_left, time_left);
     score(a);
@@ -295,7 +290,7 @@ class OptimizerEngine {
         std::min({options_.max_evaluations - c.evaluations, options_.max_evaluations_per_attempt,
                   path == SolvePath::SqpRestart ? options_.max_evaluations_per_restart
                                                 : options_.max_evaluations_per_attempt});
-    if (out_of_budget(a, settings.max_evaluations)) return a;
+    if (out_of_budget(a, settings.max_evaluations, c.out_of_time())) return a;
     ++c.attempts;
     JointVectord y = a.q.cwiseProduct(c.scale);
     const JointVectord lower = c.eval.bounds().lower.cwiseProduct(c.scale);
@@ -328,10 +323,7 @@ class OptimizerEngine {
     sol.q = best.q;
     if (summary_current_ && best.q == summary_q_) {  // scored last (a warm solve's one run)
       c.eval.evaluate(best.q);                       // cached: the evaluator is still there
-      // The reports in use only (a whole-struct copy is a string instruction).
-      sol.constraints.count = summary_.count;
-      sol.constraints.max_violation = summary_.max_violation;
-      std::copy_n(summary_.reports.begin(), summary_.count, sol.constraints.reports.begin());
+      sol.constraints.assign_used(summary_);
     } else {
       c.eval.summarize(best.q, sol.constraints);
     }
@@ -361,8 +353,8 @@ class OptimizerEngine {
   NloptBackend nlopt_{ctx_};
   SqpSolver sqp_{};
   JointVectord sqp_scale_{JointVectord::Ones()};  ///< the s that sqp_'s Hessian was built in
-  /// A cold solve's SQP Hessian at its best run so far (I at its start; not a Search member:
-  /// a warm solve has no use for it, and its set-up is 512 bytes written per solve).
+  /// A cold solve's SQP Hessian at its best run so far, I at its start (not in Search: a warm
+  /// solve has no use for it, and setting it up writes 512 bytes).
   JointMatrix best_hessian_{JointMatrix::Identity()};
   ConstraintSummary<double> summary_{};           ///< of the last run scored in this solve …
   JointVectord summary_q_{JointVectord::Zero()};  ///< … at this posture
