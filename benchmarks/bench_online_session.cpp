@@ -16,12 +16,17 @@
 // overruns).
 // Exit 0 when the session ran (whatever "pass" says), 1 when it could not be run.
 //
+// --realtime passes --realtime to the program (the control loop at SCHED_FIFO priority) and
+// runs the peer at that priority too.
+//
 //   bench_online_session [--duration S] [--rate HZ] [--backend sim|dry] [--log FILE]
+//                        [--realtime]
 #include <ergohand/anthropometry.hpp>
 #include <ergohand/types.hpp>
 #include "backend.hpp"
 #include "helpers/synthetic_user.hpp"
 #include "helpers/udp_ports.hpp"
+#include "realtime.hpp"
 
 #include <fcntl.h>
 #include <nlohmann/json.hpp>
@@ -107,8 +112,16 @@ int fail(const std::string& why) {
 int main(int argc, char** argv) {
   double duration_s = 60.0, rate_hz = 240.0;
   std::string backend = "sim", log;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
+  bool realtime = false;
+  for (int i = 1; i < argc; i += 2) {
+    const std::string k = argv[i];
+    if (k == "--realtime") {
+      realtime = true;
+      --i;  // a flag: no value
+      continue;
+    }
+    if (i + 1 >= argc) return fail("option " + k + " needs a value");
+    const std::string v = argv[i + 1];
     if (k == "--duration")
       duration_s = std::atof(v.c_str());
     else if (k == "--rate")
@@ -134,7 +147,8 @@ int main(int argc, char** argv) {
                         {"scene", {{"R_T_B", pose_b}, {"obj_T_G", grip}}},
                         {"start_q_deg", {0, -45, 0, -135, 0, 90, 45}}};
   const std::string input = temp_path("request"), out = temp_path("out"), err = temp_path("err");
-  if (log.empty()) log = temp_path("log");
+  const bool temp_log = log.empty();
+  if (temp_log) log = temp_path("log");
   {
     std::ofstream f(input);
     f << request.dump();
@@ -156,6 +170,7 @@ int main(int argc, char** argv) {
                                 log,
                                 "--timeout",
                                 timeout};
+  if (realtime) args.emplace_back("--realtime");
   std::vector<char*> argv_c;
   for (std::string& a : args) argv_c.push_back(a.data());
   argv_c.push_back(nullptr);
@@ -214,10 +229,28 @@ int main(int argc, char** argv) {
   summary["rate_hz"] = rate_hz;
   summary["backend"] = backend;
   summary["samples_sent"] = streamer.counts().samples;
-  summary["machine"] = pacing_floor(duration_s);
+  summary["realtime"] = realtime;
+  {
+    // The log's summary line says how the control loop was scheduled.
+    std::istringstream is(read_file(log));
+    std::string end;
+    for (std::string line; std::getline(is, line);)
+      if (line.find("\"event\":\"summary\"") != std::string::npos) end = line;
+    const json e = json::parse(end, nullptr, false);
+    summary["scheduling"] = e.is_object() && e.contains("scheduling") ? e["scheduling"] : json();
+  }
+  {
+    // The peer at the session's scheduling: with --realtime, this thread at SCHED_FIFO too.
+    const panda::SchedulingGuard scheduling;
+    if (realtime)
+      if (const std::string why = panda::set_fifo_priority(); !why.empty())
+        return fail("--realtime: cannot raise the peer loop: " + why);
+    summary["machine"] = pacing_floor(duration_s);
+  }
   std::cout << summary.dump() << '\n';
   std::remove(input.c_str());
   std::remove(out.c_str());
   std::remove(err.c_str());
+  if (temp_log) std::remove(log.c_str());
   return 0;
 }

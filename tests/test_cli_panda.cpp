@@ -413,6 +413,12 @@ TEST_CASE("handover: a bad command line is exit 2 naming the option",
                 "unknown backend 'mujoco' (expected dry, sim or franka)");
   require_error(run_handover(handover_request(), {"--host", "10.0.0.2"}), "--host",
                 "is only for --backend franka");
+  require_error(run_cli({"handover", "--backend", "franka", "--host", "10.0.0.2", "--port", "47911",
+                         "--realtime"},
+                        req),
+                "--realtime",
+                "is for --backend dry and sim (libfranka gives its control loop the SCHED_FIFO "
+                "priority itself)");
   require_error(run_handover(handover_request(), {"--bind", "localhost"}), "--bind",
                 "must be an IPv4 address such as 127.0.0.1 or 0.0.0.0, got 'localhost'");
   require_error(

@@ -7,6 +7,7 @@
 #include <ergohand/anthropometry.hpp>
 #include <ergohand/online/handover_session.hpp>
 #include <ergohand/types.hpp>
+#include "../examples/panda/realtime.hpp"
 #include "../examples/xsens/mapping.hpp"
 #include "../examples/xsens/reassembler.hpp"
 #include "../examples/xsens/stream.hpp"
@@ -289,6 +290,7 @@ struct SessionSetup {
   bool reach_when_present{true};
   double reach_s{0.4};
   double reach_delay_s{0.1};
+  std::vector<std::string> extra_args;  ///< appended to the command line
 };
 
 /// One finished run of `ergohand_panda handover`, its log split by kind.
@@ -345,10 +347,12 @@ SessionRun run_session(const SessionSetup& setup) {
   const std::uint16_t port = free_udp_port();
   char timeout[32];
   std::snprintf(timeout, sizeof timeout, "%g", setup.timeout_s);
-  BackgroundProcess program(
-      ERGOHAND_CLI_PATH,
-      {"handover", "--backend", setup.backend, "--port", std::to_string(port), "--bind",
-       "127.0.0.1", "--input", input.path(), "--log", log.path(), "--timeout", timeout});
+  std::vector<std::string> args = {
+      "handover", "--backend", setup.backend, "--port",     std::to_string(port),
+      "--bind",   "127.0.0.1", "--input",     input.path(), "--log",
+      log.path(), "--timeout", timeout};
+  args.insert(args.end(), setup.extra_args.begin(), setup.extra_args.end());
+  BackgroundProcess program(ERGOHAND_CLI_PATH, args);
   if (!wait_for_udp_port(port)) {
     const Run r = program.wait();
     FAIL("handover did not bind port " << port << ": exit " << r.exit_code << ", " << r.err);
@@ -522,12 +526,44 @@ TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve
   CHECK(r.summary.at("rejected") == 0);
   CHECK(r.summary.at("stream_gaps") == 0);
   CHECK(r.summary.at("final_position_error_m").get<double>() <= 1e-3);
+  // Without --realtime the loop keeps the caller's scheduling (this process's).
+  CHECK(r.end.at("scheduling") == panda::scheduling_of_this_thread());
   REQUIRE(std::isfinite(r.reach_start_s));
   // While the user stands still, the target is solve's, to 1 mm; in `present` the robot is
   // there, to 1 mm. (The reach that follows changes q_m and with it the solve.)
   check_still_user_target(r, expected.R_p_G);
   // The q* the user reached for is solve's.
   CHECK(rad_to_deg((r.reach_q - expected.q_star).cwiseAbs().maxCoeff()) < 0.5);
+}
+
+TEST_CASE("handover --realtime: the 1 kHz loop at the highest SCHED_FIFO priority, or exit 2",
+          "[online][handover][realtime]") {
+  // A thread started here tries what the program will try (root, CAP_SYS_NICE or ulimit -r).
+  std::string refused;
+  std::thread probe([&] { refused = panda::set_fifo_priority(); });
+  probe.join();
+  CHECK(panda::set_fifo_priority(0) == "Invalid argument");  // FIFO priorities are 1-99
+  SessionSetup setup;
+  setup.schedule.rate_hz = 240.0;
+  setup.schedule.duration_s = 20.0;
+  setup.request["session"]["watchdog_s"] = 0.3;  // as in scenario 1
+  setup.extra_args = {"--realtime"};
+  if (!refused.empty()) {
+    WARN("this process may not use SCHED_FIFO (" << refused << "): checking the refusal only");
+    const Run r = run_cli({"handover", "--backend", "dry", "--port", "47913", "--realtime"},
+                          setup.request.dump());
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err,
+               Catch::Matchers::Contains(
+                   "--realtime: cannot give the control loop SCHED_FIFO priority: " + refused));
+    return;
+  }
+  const SessionRun r = run_session(setup);
+  check_common(r);
+  INFO("summary: " << r.summary.dump() << "\nstderr: " << r.run.err);
+  CHECK(r.run.exit_code == 0);
+  CHECK(r.summary.at("status") == "handed_over");
+  CHECK(r.end.at("scheduling") == "SCHED_FIFO 99");  // (without the flag: scenario 1)
 }
 
 TEST_CASE("handover 1 without a subject: the model from type 13 and the carrying angle",

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Tests of handover_target.hpp (docs/handover.md): Eq. (1) against a case worked out by hand,
-// the approach and retreat conventions, re-orthonormalisation, the object's pose in the hand
-// (task.hpp) and every bad input with its message.
+// the approach and retreat conventions, re-orthonormalisation, HandoverTargeter, the object's pose
+// in the hand (task.hpp) and every bad input with its message.
 #include <ergohand/handover_target.hpp>
 #include "helpers/approx.hpp"
 #include "helpers/errors.hpp"
@@ -152,6 +152,45 @@ TEST_CASE("handover_target: slightly non-orthonormal inputs give a proper transf
   require_proper(O, 1e-14);
   CHECK_THAT(O.translation(), IsApprox(M.translation(), 0.0));
   CHECK_THAT(O.linear().eval(), IsApprox(exact.R_T_B.linear().eval(), 5e-4));
+}
+
+TEST_CASE("HandoverTargeter: Eq. (1) to the last bit, the scene's part done once",
+          "[handover][target]") {
+  // A scene off orthonormal (within the tolerance), so that every orthonormalisation matters.
+  HandoverScened s = hand_scene<double>();
+  s.R_T_B.matrix()(0, 1) += 3e-4;
+  s.H_T_obj.matrix().topLeftCorner<3, 3>() *= 1.0002;
+  s.obj_T_G.matrix()(2, 0) -= 2e-4;
+  const HandoverTargeter<double> targeter(s);
+  for (int k = 0; k < 20; ++k) {
+    Isometry3d B_T_H = make_pose<double>(rot<double>(10.0 * k, Vector3d(1, k, 2).normalized()),
+                                         Vector3d(0.3, -0.2 + 0.01 * k, 0.1));
+    B_T_H.matrix()(1, 1) += 1e-5 * k;
+    INFO("hand pose " << k);
+    // Eq. (1) written out, every factor orthonormalised, as handover_target() documents it.
+    const Isometry3d R_T_obj = orthonormalised(
+        Isometry3d(orthonormalised(s.R_T_B) * orthonormalised(B_T_H) * orthonormalised(s.H_T_obj)));
+    const Isometry3d grasp = orthonormalised(Isometry3d(R_T_obj * orthonormalised(s.obj_T_G)));
+    const HandoverTargetd t = targeter(B_T_H);
+    CHECK(t.R_T_obj.matrix() == R_T_obj.matrix());
+    CHECK(t.grasp.matrix() == grasp.matrix());
+    CHECK(t.approach.matrix() == backed_off(grasp, s.approach_distance).matrix());
+    CHECK(t.retreat.matrix() == backed_off(grasp, s.retreat_distance).matrix());
+    CHECK(handover_target(s, B_T_H).grasp.matrix() == grasp.matrix());
+  }
+  // The scene is checked when the targeter is made, the hand pose at every call.
+  HandoverScened bad = hand_scene<double>();
+  bad.obj_T_G.matrix().col(0) *= -1.0;
+  const auto e = error_of([&] { (void)HandoverTargeter<double>(bad); });
+  REQUIRE(e);
+  CHECK(std::string(e->what()) ==
+        "scene.obj_T_G.rotation: not a proper rotation: its determinant is negative");
+  Isometry3d far = hand_pose_in_b<double>();
+  far.translation() = Vector3d(3.5, 0, 0);
+  const auto f = error_of([&] { (void)targeter(far); });
+  REQUIRE(f);
+  CHECK(std::string(f->what()) ==
+        "hand_pose.position: distance 3.5 m is outside the plausible range [0, 3] m");
 }
 
 TEST_CASE("handover_target: bad scenes and hand poses are refused with the field and reason",

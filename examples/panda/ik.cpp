@@ -172,8 +172,12 @@ Reachability check_reachability(const Isometry3d& R_T_G, const Isometry3d& F_T_G
                                 const Joints& seed, const IkOptions& o) {
   o.validate();
   Reachability out;
-  std::ostringstream os;
-  os << std::setprecision(4);
+  // A stream only for the messages with numbers: none is built for a reachable target.
+  const auto stream = [] {
+    std::ostringstream os;
+    os << std::setprecision(4);
+    return os;
+  };
   if (!detail::is_rigid(R_T_G) || !detail::is_rigid(F_T_G)) {
     out.ik = solve_ik(R_T_G, F_T_G, seed, o);
     out.message = std::string(out.ik.reason);
@@ -183,6 +187,7 @@ Reachability check_reachability(const Isometry3d& R_T_G, const Isometry3d& F_T_G
   const double reach = shoulder_to_flange_reach() + F_T_G.translation().norm();
   const double dist = (R_T_G.translation() - shoulder).norm();
   if (dist > reach) {
+    std::ostringstream os = stream();
     os << "position out of workspace: the TCP would be " << dist
        << " m from the shoulder (joint 2 at z = " << kDhTable[0].d << " m), beyond the reach of "
        << reach << " m";
@@ -199,6 +204,7 @@ Reachability check_reachability(const Isometry3d& R_T_G, const Isometry3d& F_T_G
   if (out.reachable) {
     out.message = "reachable";
   } else {
+    std::ostringstream os = stream();
     os << "no IK solution within the joint limits with a margin of " << rad_to_deg(o.margin)
        << " deg after " << out.ik.attempts << " attempts; closest: position error "
        << out.ik.position_error_m << " m, rotation error " << rad_to_deg(out.ik.rotation_error_rad)

@@ -30,7 +30,7 @@ Usage:
   ergohand_panda move --backend dry|sim|franka [--host ADDR] [--log FILE] [--input FILE]
                       [--error-recovery] [--no-realtime]
   ergohand_panda handover --backend dry|sim|franka [--host ADDR] --port P [--bind ADDR]
-                          [--input FILE] [--log FILE] [--timeout S]
+                          [--input FILE] [--log FILE] [--timeout S] [--realtime]
 
 A pose is {"position": [x, y, z] [m], "quaternion_wxyz": [w, x, y, z]}, the quaternion unit
 within 1e-3 (normalised). Joint vectors are [7] in degrees.
@@ -87,6 +87,8 @@ handover answer (the last stdout line):
                psi_measured, psi, target, robot, state, verdict, latency_us), one per event
                (event: state, replan, target, watchdog, ...), and the summary (event: summary)
 --timeout S    the session ends after S s in total (status timeout unless handed over)
+--realtime     dry, sim: the 1 kHz loop at the highest SCHED_FIFO priority, as libfranka
+               runs it (needs root, CAP_SYS_NICE or ulimit -r; refused, exit 2, otherwise)
 
 Exit codes: 0 success, 2 invalid input (nothing moved), 1 run-time failure.
 )";
@@ -156,6 +158,7 @@ int run(int argc, char** argv) {
   handover->add_option("--input", hl.input);
   handover->add_option("--log", hl.log);
   handover->add_option("--timeout", hl.timeout);
+  handover->add_flag("--realtime", hl.realtime);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RequiredError&) {

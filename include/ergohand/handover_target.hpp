@@ -154,22 +154,56 @@ template <typename Scalar>
   return T;
 }
 
-/// Eq. (1) and the back-off poses for the hand pose `B_T_H` (Solution::hand_pose).
+/// Eq. (1) and the back-off poses for one scene and many hand poses (an online session's
+/// every sample): the scene is validated and its fixed transforms orthonormalised once, so a
+/// call does half the work of handover_target() and gives the same result to the last bit.
+template <typename Scalar>
+class HandoverTargeter {
+ public:
+  /// @throws Error naming the field (`scene.R_T_B.rotation`, ...) when validate(scene) fails
+  explicit HandoverTargeter(const HandoverScene<Scalar>& scene)
+      : R_T_B_(orthonormalised(checked(scene).R_T_B)),  // validated before anything else
+        H_T_obj_(orthonormalised(scene.H_T_obj)),
+        obj_T_G_(orthonormalised(scene.obj_T_G)),
+        approach_distance_(scene.approach_distance),
+        retreat_distance_(scene.retreat_distance) {}
+
+  /// The target for the hand pose `B_T_H` (Solution::hand_pose).
+  /// Real-time: no (throws; validation builds strings on failure only, but is not bounded).
+  /// @throws Error naming `hand_pose` (`hand_pose.position`, ...) when `B_T_H` fails
+  ///         validate_rigid_transform (‖B_p_H‖ ≤ 3 m)
+  [[nodiscard]] HandoverTarget<Scalar> operator()(const Isometry3<Scalar>& B_T_H) const {
+    validate_rigid_transform(B_T_H, "hand_pose", HandoverLimits::kMaxHandInBody).throw_if_invalid();
+    HandoverTarget<Scalar> t;
+    t.R_T_obj = orthonormalised(Isometry3<Scalar>(R_T_B_ * orthonormalised(B_T_H) * H_T_obj_));
+    t.grasp = orthonormalised(Isometry3<Scalar>(t.R_T_obj * obj_T_G_));
+    t.approach = backed_off(t.grasp, approach_distance_);
+    t.retreat = backed_off(t.grasp, retreat_distance_);
+    return t;
+  }
+
+ private:
+  static const HandoverScene<Scalar>& checked(const HandoverScene<Scalar>& scene) {
+    validate(scene).throw_if_invalid();
+    return scene;
+  }
+
+  // The scene's transforms, orthonormalised.
+  Isometry3<Scalar> R_T_B_;    // NOLINT(readability-identifier-naming): frames
+  Isometry3<Scalar> H_T_obj_;  // NOLINT(readability-identifier-naming): frames
+  Isometry3<Scalar> obj_T_G_;  // NOLINT(readability-identifier-naming): frames
+  Scalar approach_distance_, retreat_distance_;
+};
+
+/// Eq. (1) and the back-off poses for the hand pose `B_T_H` (Solution::hand_pose); for many
+/// hand poses of one scene, HandoverTargeter does the scene's part once.
 /// Real-time: no (throws; validation builds strings on failure only, but is not bounded).
 /// @throws Error naming the field (`scene.R_T_B.rotation`, `hand_pose.position`, ...) when the
 ///         scene or `B_T_H` fails validate() / validate_rigid_transform (‖B_p_H‖ ≤ 3 m)
 template <typename Scalar>
 [[nodiscard]] HandoverTarget<Scalar> handover_target(const HandoverScene<Scalar>& scene,
                                                      const Isometry3<Scalar>& B_T_H) {
-  validate(scene).throw_if_invalid();
-  validate_rigid_transform(B_T_H, "hand_pose", HandoverLimits::kMaxHandInBody).throw_if_invalid();
-  HandoverTarget<Scalar> t;
-  t.R_T_obj = orthonormalised(Isometry3<Scalar>(
-      orthonormalised(scene.R_T_B) * orthonormalised(B_T_H) * orthonormalised(scene.H_T_obj)));
-  t.grasp = orthonormalised(Isometry3<Scalar>(t.R_T_obj * orthonormalised(scene.obj_T_G)));
-  t.approach = backed_off(t.grasp, scene.approach_distance);
-  t.retreat = backed_off(t.grasp, scene.retreat_distance);
-  return t;
+  return HandoverTargeter<Scalar>(scene)(B_T_H);
 }
 
 }  // namespace ergohand

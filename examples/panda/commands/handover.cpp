@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `ergohand_panda handover` (handover.hpp; docs/cli.md, "ergohand_panda handover"; docs/online.md
-// §4). Four threads: the receiver (UDP → StreamSample), the solver (newest sample →
-// TargetSolver::update → HandoverSession::publish), the log writer, and this one, which runs
-// the backend's 1 kHz loop with a SessionSource.
+// §4). Three threads: the receiver (UDP → StreamSample → TargetSolver::update →
+// HandoverSession::publish), the log writer, and this one, which runs the backend's 1 kHz loop
+// with a SessionSource (at SCHED_FIFO priority with --realtime).
 #include "handover.hpp"
 
 #include <ergohand/online/handover_session.hpp>
@@ -10,6 +10,7 @@
 #include "../online/handover_request.hpp"
 #include "../online/session_source.hpp"
 #include "../online/stream_receiver.hpp"
+#include "../realtime.hpp"
 #include "cli/commands/stream_options.hpp"
 #include "cli/io.hpp"
 #include "move.hpp"
@@ -38,10 +39,15 @@ struct HandoverOptions {
   std::string backend, host, input, log;
   online::StreamOptions stream;
   double timeout_s{kInf};
+  bool realtime{false};
 };
 
 HandoverOptions check_command_line(const HandoverCommandLine& cl) {
   HandoverOptions o;
+  if (cl.realtime && cl.backend == "franka")
+    throw Failure("--realtime",
+                  "is for --backend dry and sim (libfranka gives its control loop the "
+                  "SCHED_FIFO priority itself)");
   if (const std::string missing = backend_missing(cl.backend); !missing.empty())
     throw Failure("--backend", missing);
   if (cl.backend == "franka" && cl.host.empty())
@@ -57,6 +63,7 @@ HandoverOptions check_command_line(const HandoverCommandLine& cl) {
   o.host = cl.host;
   o.input = cl.input;
   o.log = cl.log;
+  o.realtime = cl.realtime;
   return o;
 }
 
@@ -231,6 +238,14 @@ int run_handover_command(const HandoverCommandLine& cl) {
   stream.side = r.side;
   stream.calibration_samples = r.calibration_samples;
   std::unique_ptr<Backend> backend = make_backend(o, r);
+  // --realtime: this thread, which runs the 1 kHz loop, at the highest SCHED_FIFO priority.
+  // The threads started below take the caller's policy back, and so does this one at the end.
+  const SchedulingGuard scheduling;
+  if (o.realtime)
+    if (const std::string why = set_fifo_priority(); !why.empty())
+      throw Failure("--realtime", "cannot give the control loop SCHED_FIFO priority: " + why +
+                                      " (it needs root, CAP_SYS_NICE or a real-time priority "
+                                      "limit, ulimit -r; docs/online.md §4)");
   HandoverSession session(r.session, r.scene.handover.obj_T_G);
   std::unique_ptr<SessionLog> log;
   if (!o.log.empty()) {
@@ -250,10 +265,18 @@ int run_handover_command(const HandoverCommandLine& cl) {
   Shared shared;
   std::atomic<bool> log_stop{false};
   std::thread writer;
-  if (log) writer = std::thread([&] { log->run(log_stop); });
-  std::thread receiver([&] { receiver_thread(shared, *rx, r, session, clock, log.get()); });
+  if (log)
+    writer = std::thread([&] {
+      scheduling.apply();
+      log->run(log_stop);
+    });
+  std::thread receiver([&] {
+    scheduling.apply();
+    receiver_thread(shared, *rx, r, session, clock, log.get());
+  });
 
   online::SessionSource source(session, clock, o.timeout_s, &cli::detail::g_stop_signal, log.get());
+  const std::string control_scheduling = scheduling_of_this_thread();
   const RunSummary run = backend->run(source, nullptr);
 
   shared.stop.store(true);
@@ -313,6 +336,7 @@ int run_handover_command(const HandoverCommandLine& cl) {
                      {"delivered", shared.delivered},
                      {"skipped", shared.delivered - shared.solver.samples}};
     end["log_dropped"] = log->dropped();
+    end["scheduling"] = control_scheduling;
     if (!why.empty()) end["message"] = why;
     log->write_line(end.dump());
     if (!log->close())

@@ -5,6 +5,7 @@
 #include "franka_backend.hpp"
 
 #include "../command_check.hpp"
+#include "../realtime.hpp"
 #include "franka_cycle.hpp"
 
 #include <Eigen/Core>
@@ -13,8 +14,6 @@
 #include <franka/exception.h>
 #include <franka/robot.h>
 #include <franka/robot_state.h>
-#include <pthread.h>
-#include <sched.h>
 
 #include <algorithm>
 #include <cmath>
@@ -57,24 +56,6 @@ void check_thresholds(const std::array<double, N>& lower, const std::array<doubl
                                        num(lower[i]) + " [" + unit + "], got " + num(upper[i]));
   }
 }
-
-/// Saves the calling thread's scheduling policy and priority, restores them on destruction.
-class SchedulingGuard {
- public:
-  SchedulingGuard() noexcept {
-    saved_ = pthread_getschedparam(pthread_self(), &policy_, &param_) == 0;
-  }
-  ~SchedulingGuard() {
-    if (saved_) pthread_setschedparam(pthread_self(), policy_, &param_);
-  }
-  SchedulingGuard(const SchedulingGuard&) = delete;
-  SchedulingGuard& operator=(const SchedulingGuard&) = delete;
-
- private:
-  bool saved_{false};
-  int policy_{SCHED_OTHER};
-  sched_param param_{};
-};
 
 /// A tag for what the backend was doing when libfranka threw, for the message.
 enum class Step { Connect, Configure, Read, Plan, Motion, Recovery };

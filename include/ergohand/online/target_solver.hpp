@@ -20,6 +20,7 @@
 #include <chrono>
 #include <exception>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -53,6 +54,7 @@ class TargetSolver {
     validate(scene_).throw_if_invalid();
     validate(params).throw_if_invalid();
     validate(options).throw_if_invalid();
+    targeter_.emplace(scene_);
   }
 
   /// Checks `s`, solves for it when it is plausible (warm from the last valid q*, cold while
@@ -125,7 +127,7 @@ class TargetSolver {
       return TargetVerdict::SolveFailed;
     }
     try {
-      u.target = handover_target(scene_, solution_.hand_pose);
+      u.target = (*targeter_)(solution_.hand_pose);
     } catch (const std::exception& e) {
       reason_ = std::string("invalid target: ") + e.what();
       return TargetVerdict::InvalidTarget;
@@ -148,6 +150,7 @@ class TargetSolver {
 
   HandoverProblemd problem_;
   HandoverScened scene_;
+  std::optional<HandoverTargeter<double>> targeter_;  ///< of scene_, once it is validated
   SampleChecker checker_;
   HandoverOptimizer optimizer_;
   ReachabilityCheck reachable_;
