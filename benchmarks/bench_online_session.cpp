@@ -16,11 +16,15 @@
 // overruns).
 // Exit 0 when the session ran (whatever "pass" says), 1 when it could not be run.
 //
+// The streamer's clock runs --drift-ppm (default 20) fast, as the MVN PC's crystal differs
+// from the robot PC's: with both on one clock, each sample would arrive at one of a few fixed
+// phases of the 1 ms cycle, set by the start, and the latency's p99 would depend on where
+// they fell. 20 ppm moves the phase by 1.2 ms in a minute: every phase occurs.
 // --realtime passes --realtime to the program (the control loop at SCHED_FIFO priority) and
 // runs the peer at that priority too.
 //
-//   bench_online_session [--duration S] [--rate HZ] [--backend sim|dry] [--log FILE]
-//                        [--realtime]
+//   bench_online_session [--duration S] [--rate HZ] [--drift-ppm D] [--backend sim|dry]
+//                        [--log FILE] [--realtime]
 #include <ergohand/anthropometry.hpp>
 #include <ergohand/types.hpp>
 #include "backend.hpp"
@@ -110,7 +114,7 @@ int fail(const std::string& why) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double duration_s = 60.0, rate_hz = 240.0;
+  double duration_s = 60.0, rate_hz = 240.0, drift_ppm = 20.0;
   std::string backend = "sim", log;
   bool realtime = false;
   for (int i = 1; i < argc; i += 2) {
@@ -126,6 +130,8 @@ int main(int argc, char** argv) {
       duration_s = std::atof(v.c_str());
     else if (k == "--rate")
       rate_hz = std::atof(v.c_str());
+    else if (k == "--drift-ppm")
+      drift_ppm = std::atof(v.c_str());
     else if (k == "--backend")
       backend = v;
     else if (k == "--log")
@@ -134,6 +140,7 @@ int main(int argc, char** argv) {
       return fail("unknown option " + k);
   }
   if (!(duration_s > 0 && rate_hz > 0)) return fail("--duration and --rate must be positive");
+  if (!(std::abs(drift_ppm) <= 1000.0)) return fail("--drift-ppm must be in [-1000, 1000]");
 
   // The request of tests/test_cli_panda_handover.cpp (scenario 1) with the comfort limits.
   const double s = std::sqrt(0.5);
@@ -197,7 +204,8 @@ int main(int argc, char** argv) {
   q0 << 5, 10, 30, 5, 60, 10, 10, -5;
   q0 = deg_to_rad(q0);
   test::StreamSchedule schedule;
-  schedule.rate_hz = rate_hz;
+  // The MVN PC's clock, not the robot PC's: it runs drift_ppm fast.
+  schedule.rate_hz = rate_hz * (1.0 + drift_ppm * 1e-6);
   schedule.duration_s = duration_s + 5.0;  // longer than the session
   test::MvnStreamer streamer(
       body,
@@ -227,6 +235,7 @@ int main(int argc, char** argv) {
   summary["pass"] = p99.is_number() && p99.get<double>() <= 1000.0 && summary["overruns"] == 0;
   summary["duration_s"] = duration_s;
   summary["rate_hz"] = rate_hz;
+  summary["drift_ppm"] = drift_ppm;
   summary["backend"] = backend;
   summary["samples_sent"] = streamer.counts().samples;
   summary["realtime"] = realtime;
@@ -237,14 +246,20 @@ int main(int argc, char** argv) {
     for (std::string line; std::getline(is, line);)
       if (line.find("\"event\":\"summary\"") != std::string::npos) end = line;
     const json e = json::parse(end, nullptr, false);
-    summary["scheduling"] = e.is_object() && e.contains("scheduling") ? e["scheduling"] : json();
+    for (const char* k : {"scheduling", "control_cpus", "solve_waits"})
+      summary[k] = e.is_object() && e.contains(k) ? e[k] : json();
   }
   {
-    // The peer at the session's scheduling: with --realtime, this thread at SCHED_FIFO too.
+    // The peer at the session's scheduling: with --realtime, at SCHED_FIFO on the last CPU.
     const panda::SchedulingGuard scheduling;
-    if (realtime)
+    const panda::CpuSplit cpus;
+    if (realtime) {
       if (const std::string why = panda::set_fifo_priority(); !why.empty())
         return fail("--realtime: cannot raise the peer loop: " + why);
+      if (cpus.split())
+        if (const std::string why = cpus.pin_control(); !why.empty())
+          return fail("--realtime: cannot keep the peer loop on one CPU: " + why);
+    }
     summary["machine"] = pacing_floor(duration_s);
   }
   std::cout << summary.dump() << '\n';

@@ -166,7 +166,7 @@ endif()
 # The Panda adapter (examples/panda): kinematics, IK, controller, checks, motion, backends.
 # examples/ is added after tests/: the condition cannot be if(TARGET ergohand_panda_core).
 if(ERGOHAND_BUILD_EXAMPLES)
-  set(ERGOHAND_PANDA_TESTS test_handover_target test_panda_controller test_panda_motion test_panda_kinematics test_panda_ik test_panda_dry)  # (panda tests)
+  set(ERGOHAND_PANDA_TESTS test_handover_target test_panda_controller test_panda_motion test_panda_kinematics test_panda_ik test_panda_dry test_panda_online)  # (panda tests)
   foreach(name IN LISTS ERGOHAND_PANDA_TESTS)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE ergohand_test_main ergohand_panda_core)

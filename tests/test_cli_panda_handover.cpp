@@ -431,6 +431,9 @@ void check_common(const SessionRun& r) {
     CHECK(r.summary.contains(k));
   REQUIRE(r.end.is_object());
   CHECK(r.end.at("log_dropped") == 0);
+  // A cycle waits for a solve in flight for tens of microseconds, never a cycle's worth.
+  CHECK(r.end.at("solve_waits").at("cycles").get<long>() >= 0);
+  CHECK(r.end.at("solve_waits").at("max_us").get<double>() < 1000.0);
   // Poses before the model (before the first T-pose; the carrying-angle calibration) have no
   // posture line: their q is not yet the person's.
   const json& stream = r.end.at("stream");
@@ -526,8 +529,9 @@ TEST_CASE("handover 1: a user who stands still gets the object at ergohand solve
   CHECK(r.summary.at("rejected") == 0);
   CHECK(r.summary.at("stream_gaps") == 0);
   CHECK(r.summary.at("final_position_error_m").get<double>() <= 1e-3);
-  // Without --realtime the loop keeps the caller's scheduling (this process's).
+  // Without --realtime the loop keeps the caller's scheduling and CPUs (this process's).
   CHECK(r.end.at("scheduling") == panda::scheduling_of_this_thread());
+  CHECK(r.end.at("control_cpus") == panda::cpus_of_this_thread());
   REQUIRE(std::isfinite(r.reach_start_s));
   // While the user stands still, the target is solve's, to 1 mm; in `present` the robot is
   // there, to 1 mm. (The reach that follows changes q_m and with it the solve.)
@@ -564,6 +568,12 @@ TEST_CASE("handover --realtime: the 1 kHz loop at the highest SCHED_FIFO priorit
   CHECK(r.run.exit_code == 0);
   CHECK(r.summary.at("status") == "handed_over");
   CHECK(r.end.at("scheduling") == "SCHED_FIFO 99");  // (without the flag: scenario 1)
+  // On two CPUs or more the loop has the last one of this process's to itself.
+  const std::string cpus = panda::cpus_of_this_thread();
+  INFO("this process's CPUs: " << cpus);
+  const bool several = cpus.find_first_of(",-") != std::string::npos;
+  const std::string last = cpus.substr(cpus.find_last_of(",-") + 1);
+  CHECK(r.end.at("control_cpus") == (several ? last : cpus));
 }
 
 TEST_CASE("handover 1 without a subject: the model from type 13 and the carrying angle",

@@ -101,9 +101,10 @@ class Reach {
 /// What the receiver thread leaves for the main thread, read after it joined (and `stop`).
 struct Shared {
   std::atomic<bool> stop{false};
-  std::uint64_t delivered{0};  ///< complete posture samples the receiver decoded
-  SolverCounters solver;       ///< of the receiver's TargetSolver
-  std::string solver_error;    ///< why the TargetSolver could not be built
+  std::uint64_t delivered{0};       ///< complete posture samples the receiver decoded
+  SolverCounters solver;            ///< of the receiver's TargetSolver
+  std::string solver_error;         ///< why the TargetSolver could not be built
+  online::SolveInFlight in_flight;  ///< the sample being solved, for the control thread
 };
 
 EventRecord event(double t, const char* name, const char* detail = nullptr) {
@@ -135,8 +136,10 @@ void receiver_thread(Shared& sh, online::StreamReceiver& rx, const HandoverReque
           log->push_posture(p);
         }
         if (!solver) return;
+        sh.in_flight.begin(s.arrival_s);
         const TargetUpdate u = solver->update(PostureSample{s.arrival_s, s.q, s.stream_t_s});
         session.publish(u);
+        sh.in_flight.end();
         if (log && !u.valid()) {
           EventRecord ev = event(u.arrival_s, u.plausible() ? "target_refused" : "sample_refused",
                                  u.plausible() ? to_string(u.verdict) : to_string(u.sample));
@@ -240,12 +243,23 @@ int run_handover_command(const HandoverCommandLine& cl) {
   std::unique_ptr<Backend> backend = make_backend(o, r);
   // --realtime: this thread, which runs the 1 kHz loop, at the highest SCHED_FIFO priority.
   // The threads started below take the caller's policy back, and so does this one at the end.
+  // On two CPUs or more it has the last one to itself: the other threads run on the rest.
   const SchedulingGuard scheduling;
-  if (o.realtime)
+  const CpuSplit cpus;
+  const bool pinned = o.realtime && cpus.split();
+  if (o.realtime) {
     if (const std::string why = set_fifo_priority(); !why.empty())
       throw Failure("--realtime", "cannot give the control loop SCHED_FIFO priority: " + why +
                                       " (it needs root, CAP_SYS_NICE or a real-time priority "
                                       "limit, ulimit -r; docs/online.md §4)");
+    if (pinned)
+      if (const std::string why = cpus.pin_control(); !why.empty())
+        throw Failure("--realtime", "cannot keep the control loop on one CPU: " + why);
+  }
+  const auto feed_thread = [&] {  // the receiver and the log writer
+    scheduling.apply();
+    if (pinned) (void)cpus.pin_others();  // a refusal leaves it where the loop is: slower only
+  };
   HandoverSession session(r.session, r.scene.handover.obj_T_G);
   std::unique_ptr<SessionLog> log;
   if (!o.log.empty()) {
@@ -267,16 +281,18 @@ int run_handover_command(const HandoverCommandLine& cl) {
   std::thread writer;
   if (log)
     writer = std::thread([&] {
-      scheduling.apply();
+      feed_thread();
       log->run(log_stop);
     });
   std::thread receiver([&] {
-    scheduling.apply();
+    feed_thread();
     receiver_thread(shared, *rx, r, session, clock, log.get());
   });
 
-  online::SessionSource source(session, clock, o.timeout_s, &cli::detail::g_stop_signal, log.get());
+  online::SessionSource source(session, clock, o.timeout_s, &cli::detail::g_stop_signal, log.get(),
+                               &shared.in_flight);
   const std::string control_scheduling = scheduling_of_this_thread();
+  const std::string control_cpus = cpus_of_this_thread();
   const RunSummary run = backend->run(source, nullptr);
 
   shared.stop.store(true);
@@ -337,6 +353,9 @@ int run_handover_command(const HandoverCommandLine& cl) {
                      {"skipped", shared.delivered - shared.solver.samples}};
     end["log_dropped"] = log->dropped();
     end["scheduling"] = control_scheduling;
+    end["control_cpus"] = control_cpus;
+    end["solve_waits"] = {{"cycles", source.solve_waits().cycles},
+                          {"max_us", source.solve_waits().max_s * 1e6}};
     if (!why.empty()) end["message"] = why;
     log->write_line(end.dump());
     if (!log->close())

@@ -12,9 +12,12 @@
 #include "../backend.hpp"
 #include "session_clock.hpp"
 #include "session_log.hpp"
+#include "solve_in_flight.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <limits>
 
 namespace ergohand::panda::online {
@@ -28,6 +31,12 @@ struct SourceResult {
   double final_position_error_m{std::numeric_limits<double>::quiet_NaN()};
   SessionState state{SessionState::Idle};  ///< the last cycle's
   HoldReason hold{HoldReason::None};       ///< the last cycle's
+};
+
+/// The control cycles that waited for a solve in flight (SolveInFlight).
+struct SolveWaits {
+  std::uint64_t cycles{0};  ///< cycles that waited
+  double max_s{0.0};        ///< the longest wait [s]
 };
 
 /// The backend phase of a session state (for the backends' logs and checks).
@@ -53,9 +62,17 @@ class SessionSource final : public CommandSource {
   /// @param timeout_s session time after which it is asked to abort [s] (∞: none)
   /// @param stop a flag (set by a signal) that also asks for the abort; may be null
   /// @param log may be null
+  /// @param in_flight the receiver's sample in flight, waited for before each step (may be
+  ///        null: no wait)
   SessionSource(HandoverSession& session, const SessionClock& clock, double timeout_s,
-                const volatile std::sig_atomic_t* stop, SessionLog* log) noexcept
-      : session_(session), clock_(clock), timeout_s_(timeout_s), stop_(stop), log_(log) {}
+                const volatile std::sig_atomic_t* stop, SessionLog* log,
+                const SolveInFlight* in_flight = nullptr) noexcept
+      : session_(session),
+        clock_(clock),
+        timeout_s_(timeout_s),
+        stop_(stop),
+        log_(log),
+        in_flight_(in_flight) {}
 
   StartResult begin(const RobotState&) override {
     t0_ = clock_.now();
@@ -77,6 +94,13 @@ class SessionSource final : public CommandSource {
       session_.request_abort();
     }
     const SessionState before = out_.state;
+    if (in_flight_ != nullptr) {
+      const double waited = in_flight_->wait(clock_);
+      if (waited > 0.0) {
+        ++waits_.cycles;
+        waits_.max_s = std::max(waits_.max_s, waited);
+      }
+    }
     session_.step(in_, out_);
     // The session measures latency on the cycle's nominal time (t0 + k ms, what the trajectory
     // is sampled at); the summary's is the wall clock's, from the arrival to this cycle.
@@ -113,6 +137,7 @@ class SessionSource final : public CommandSource {
   [[nodiscard]] const LatencyHistogram& latency() const noexcept { return latency_; }
   /// The last cycle's output.
   [[nodiscard]] const SessionOutput& output() const noexcept { return out_; }
+  [[nodiscard]] const SolveWaits& solve_waits() const noexcept { return waits_; }
 
  private:
   void event(const char* name, const char* detail = nullptr) noexcept {
@@ -196,6 +221,8 @@ class SessionSource final : public CommandSource {
   double timeout_s_;
   const volatile std::sig_atomic_t* stop_;
   SessionLog* log_;
+  const SolveInFlight* in_flight_;
+  SolveWaits waits_{};
   double t0_{0.0};
   SessionInput in_{};
   SessionOutput out_{};
