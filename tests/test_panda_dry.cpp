@@ -11,9 +11,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace ergohand;
@@ -311,6 +313,44 @@ TEST_CASE("a clean stream passes, with and without planned joints", "[panda][dry
   CHECK(r.overruns == 0);
   CHECK(r.max_commanded.w > 0.5);
   CHECK(r.duration_s == Approx((src.poses.size() - 1) * dt));
+}
+
+TEST_CASE("dry backend on the wall clock: a slow cycle is an overrun, the next one says how late",
+          "[panda][dry]") {
+  const Joints q0 = libfranka_start_posture();
+  // Holds the start pose for 20 cycles; cycle 5 takes 3 ms.
+  struct Slow final : CommandSource {
+    Eigen::Matrix4d pose;
+    std::vector<double> late_s;
+    StartResult begin(const RobotState&) override { return {}; }
+    void next(const RobotState& s, Command& out) noexcept override {
+      late_s.push_back(s.late_s);
+      if (late_s.size() == 6) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+      out.sample.pose = pose;
+      out.finished = late_s.size() >= 20;
+      out.end_of_hold = out.finished;
+    }
+  } src;
+  src.pose = tcp_pose(q0, default_F_T_G()).matrix();
+  DryOptions o;
+  o.realtime = true;
+  DryBackend dry(q0, o);
+  const RunSummary r = dry.run(src, nullptr);
+  INFO(r.message);
+  CHECK(r.status == RunStatus::Reached);
+  REQUIRE(src.late_s.size() == 20);
+  CHECK(r.overruns >= 1);
+  // Cycle 6 began about 2 ms after its millisecond (more on a preempted machine); the cycles
+  // before the slow one were on time, and every late one was counted.
+  CHECK(src.late_s[6] > 1.5e-3);
+  CHECK(src.late_s[6] < 0.5);
+  long late = 0;
+  for (std::size_t k = 0; k < src.late_s.size(); ++k) {
+    CHECK(src.late_s[k] >= 0.0);
+    late += src.late_s[k] > 0.0;
+  }
+  CHECK(src.late_s[0] == 0.0);
+  CHECK(late == r.overruns);
 }
 
 TEST_CASE("dry backend: bad start, a source that never ends, a refused start", "[panda][dry]") {

@@ -207,6 +207,13 @@ class SessionSource final : public CommandSource {
       ev_.value = position_error(state.R_T_G, out_.target.grasp);
       log_->push_control(ev_);
     }
+    if (state.late_s > 0.0) {  // the cycle before this one overran
+      event("overrun");
+      ev_.has_value = true;
+      ev_.value_name = "late_us";
+      ev_.value = state.late_s * 1e6;
+      log_->push_control(ev_);
+    }
     if (e & kEventGraspDetected) {
       event("grasp");
       ev_.has_value = true;

@@ -57,7 +57,11 @@ RunSummary SimBackend::run(CommandSource& source, CycleLog* log) {
   CyclePacer pacer;
 
   for (long k = 0; !finished; ++k) {
-    if (options_.realtime && pacer.wait(k)) recorder.overrun();
+    state.late_s = 0.0;
+    if (options_.realtime && pacer.wait(k)) {
+      recorder.overrun();
+      state.late_s = pacer.late_s();
+    }
     const Dynamics& dyn = sim_.sense();
     state.t_s = static_cast<double>(k) * kControlPeriod;
     state.q = sim_.q();
