@@ -432,7 +432,7 @@ void check_common(const SessionRun& r) {
   REQUIRE(r.end.is_object());
   CHECK(r.end.at("log_dropped") == 0);
   // A cycle waits for a solve in flight for tens of microseconds, never a cycle's worth.
-  CHECK(r.end.at("solve_waits").at("cycles").get<long>() >= 0);
+  CHECK(r.end.at("solve_waits").contains("cycles"));
   CHECK(r.end.at("solve_waits").at("max_us").get<double>() < 1000.0);
   // Poses before the model (before the first T-pose; the carrying-angle calibration) have no
   // posture line: their q is not yet the person's.

@@ -55,8 +55,9 @@ class SchedulingGuard {
 /// The calling thread's CPUs split in two: the last one for a real-time loop, the others for
 /// the threads that feed it. A loop at SCHED_FIFO priority preempts every normal thread on its
 /// CPU the moment it wakes, so a receiver woken onto that CPU (the idle one while the loop
-/// sleeps) would be stopped mid-solve for the whole cycle: on the 2-core test machine 1 % of
-/// the samples then waited a cycle more (docs/online.md §4). Nothing is split on one CPU.
+/// sleeps) would be stopped mid-solve until the cycle is over: on the 2-core test machine
+/// 0.8 % of the samples then waited a cycle more (docs/online.md §4). Nothing is split on one
+/// CPU.
 /// Restores the calling thread's CPUs on destruction.
 class CpuSplit {
  public:
