@@ -71,7 +71,7 @@ json pacing_floor(double seconds) {
   double worst_us = 0;
   const Clock::time_point start = Clock::now();
   for (long k = 0; k < cycles; ++k) {
-    if (pacer.wait(k)) ++overruns;
+    if (pacer.wait(k) > 0.0) ++overruns;
     const double late_us =
         std::chrono::duration<double, std::micro>(
             Clock::now() - start -

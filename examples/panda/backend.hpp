@@ -40,7 +40,7 @@ struct RobotState {
   /// NaN when the backend does not know it (dry, sim: nobody touches the model).
   double external_force_n{std::numeric_limits<double>::quiet_NaN()};
   /// How late this cycle began [s]: > 0 when the one before it overran (dry, sim on the wall
-  /// clock; CyclePacer::late_s()), 0 on time and for franka.
+  /// clock; CyclePacer::wait()), 0 on time and for franka.
   double late_s{0.0};
 };
 
@@ -237,35 +237,28 @@ class CyclePacer {
   static constexpr std::chrono::microseconds kSpin{200};
 
   /// Waits for cycle k's start (the first call, k = 0, starts the clock).
-  /// @return true when cycle k − 1 ended after cycle k's start (an overrun; late_s() says by
-  ///         how much)
-  bool wait(long k) noexcept {
+  /// @return how late cycle k begins [s]: > 0 when cycle k − 1 ended after cycle k's start
+  ///         (an overrun), 0 on time
+  double wait(long k) noexcept {
     using Clock = std::chrono::steady_clock;
     const Clock::time_point now = Clock::now();
-    late_s_ = 0.0;
     if (k == 0 || !started_) {
       start_ = now;
       started_ = true;
-      return false;
+      return 0.0;
     }
     const Clock::time_point due =
         start_ + std::chrono::duration_cast<Clock::duration>(
                      std::chrono::duration<double>(static_cast<double>(k) * kControlPeriod));
-    if (now > due) {
-      late_s_ = std::chrono::duration<double>(now - due).count();
-      return true;
-    }
+    if (now > due) return std::chrono::duration<double>(now - due).count();
     if (due - now > kSpin) std::this_thread::sleep_until(due - kSpin);
     while (Clock::now() < due) {
     }
-    return false;
+    return 0.0;
   }
-  /// How late the last wait() found its cycle [s] (0 when it was on time).
-  [[nodiscard]] double late_s() const noexcept { return late_s_; }
 
  private:
   std::chrono::steady_clock::time_point start_{};
-  double late_s_{0.0};
   bool started_{false};
 };
 

@@ -68,11 +68,8 @@ class DryBackend final : public Backend {
     const long max_cycles = static_cast<long>(options_.max_duration_s / kControlPeriod);
     CyclePacer pacer;
     for (long k = 0; k <= max_cycles && !finished; ++k) {
-      state.late_s = 0.0;
-      if (options_.realtime && pacer.wait(k)) {
-        rec.overrun();
-        state.late_s = pacer.late_s();
-      }
+      state.late_s = options_.realtime ? pacer.wait(k) : 0.0;
+      if (state.late_s > 0.0) rec.overrun();
       state.t_s = static_cast<double>(k) * kControlPeriod;
       source.next(state, cmd);
       finished = cmd.finished;

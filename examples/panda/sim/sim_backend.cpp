@@ -57,11 +57,8 @@ RunSummary SimBackend::run(CommandSource& source, CycleLog* log) {
   CyclePacer pacer;
 
   for (long k = 0; !finished; ++k) {
-    state.late_s = 0.0;
-    if (options_.realtime && pacer.wait(k)) {
-      recorder.overrun();
-      state.late_s = pacer.late_s();
-    }
+    state.late_s = options_.realtime ? pacer.wait(k) : 0.0;
+    if (state.late_s > 0.0) recorder.overrun();
     const Dynamics& dyn = sim_.sense();
     state.t_s = static_cast<double>(k) * kControlPeriod;
     state.q = sim_.q();
